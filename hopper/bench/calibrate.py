@@ -10,6 +10,7 @@ damping ratios at the scene defaults; pressure at stiffness number κ = K/(P d^(
 from __future__ import annotations
 
 import copy
+import math
 import time
 from dataclasses import replace
 from typing import Callable
@@ -34,6 +35,7 @@ BASE = {
 
 
 def reference_scene(dim: int, friction: float = BULK_FRICTION, rolling: float = 0.0, wall_friction: float = 0.2):
+    """The reference material as a scene (module docstring) with the frictions given."""
     from hopper.dem.scene import scene_from_dict
 
     data = copy.deepcopy(BASE)
@@ -97,6 +99,7 @@ def run_case(case: dict, quick: bool = False) -> dict:
 
 
 def run_calibration_bench(quick: bool = False, progress: Callable[[str], None] | None = None) -> dict:
+    """Every case of `cases` in turn (progress(message) before each), with the machine and the date."""
     rows = []
     start = time.perf_counter()
     todo = cases(quick)
@@ -107,7 +110,7 @@ def run_calibration_bench(quick: bool = False, progress: Callable[[str], None] |
     return {"results": rows, "wall_time": time.perf_counter() - start, "quick": quick, **machine()}
 
 
-def _pm(x, e, fmt=".1f") -> str:
+def _pm(x: float, e: float, fmt: str = ".1f") -> str:
     return f"{x:{fmt}} ± {e:{fmt}}"
 
 
@@ -140,10 +143,9 @@ def format_markdown(result: dict) -> str:
     lines.append(f"| {BULK_FRICTION:g} (κ = {k1:g}) | 0 | {cell(bulk(2, BULK_FRICTION, 0.0, k1))} | "
                  f"{cell(bulk(3, BULK_FRICTION, 0.0, k1))} |")
     lines += ["", f"φ_w (DEM) against the wall friction μ_w (bulk μ* = {BULK_FRICTION:g}); arctan μ_w is the "
-              "bound for a flat wall; intercept of the fitted wall yield locus over the pressure, and the smallest "
-              "slip (1: the layer slides on the wall):", "",
+              "bound for a flat wall; in brackets the smallest slip over the loads (1: the layer slides on the "
+              "wall, well below 1: it shears inside) and whether the wall yield locus misses the origin:", "",
               "| μ_w | arctan μ_w | discs (2D) | spheres (3D) |", "|---|---|---|---|"]
-    import math
     for muw in WALL_FRICTIONS:
         cells = []
         for dim in (2, 3):

@@ -15,6 +15,12 @@ interval), with a block standard error.
 
 JSON: the deck's reduced units (d = 1, m = 1, g = 1) read as SI, so lengths are in particle diameters, times in
 √(d/g) and rates in particles per unit time (`unit_system` says so).
+
+Other modes (docs/reference.md §10.3-10.4): run_seeds, the yardstick's discharge rate over fill seeds on both sides
+and whether the two agree within their combined standard error (each engine pours its own fill); run_scene_seeds,
+the same for a scene file (LAMMPS through hopper.dem.lammps_engine, from hopper's fill); run_memory, the peak
+resident memory of whole runs at two sizes and the bytes per particle; run_repose, hopper's angle of repose against
+rolling resistance (hopper.dem.repose).
 """
 from __future__ import annotations
 
@@ -251,7 +257,7 @@ def scaled_scene(n: int, seed: int = 12345) -> dict:
     region), the settle steps × √ of that (the fall), MEMORY_DISCHARGE_STEPS of discharge."""
     k = (n / 8000) ** (1 / 3)
     d = bench_scene(n, 3.0 * k, int(80000 * math.sqrt(k)), MEMORY_DISCHARGE_STEPS, seed)
-    d["hopper"].update(height=20.0 * k, bin_height=55.0 * k)
+    d["hopper"].update(half_angle=math.degrees(math.atan(9.0 / 20.0)), height=20.0 * k, bin_height=55.0 * k)
     d["fill"].update(bottom=21.0 * k, top=74.0 * k, radius=11.0 * k)
     return d
 
@@ -337,13 +343,13 @@ def format_seeds(d: dict, markdown: bool) -> str:
     def cell(r: dict) -> str:
         if r[key] is None:
             return f"n/a ({r.get('status', '')})"
-        return f"{r[key]:.4g} ± {r[key + '_error']:.2g}"
+        return f"{r[key]:#.3g} ± {r[key + '_error']:#.2g}"
 
     rows = [[str(r["seed"])] + [cell(r[s]) for s in sides] for r in d["seeds"]]
-    means = ["mean ± s.e."] + [f"{d['hopper_mean']:.4g} ± {d['hopper_standard_error']:.2g}",
-                               f"{d['lammps_mean']:.4g} ± {d['lammps_standard_error']:.2g}"]
+    means = ["mean ± s.e."] + [f"{d['hopper_mean']:#.4g} ± {d['hopper_standard_error']:#.2g}",
+                               f"{d['lammps_mean']:#.4g} ± {d['lammps_standard_error']:#.2g}"]
     if "lammps_classic_mean" in d:
-        means.append(f"{d['lammps_classic_mean']:.4g} ± {d['lammps_classic_standard_error']:.2g}")
+        means.append(f"{d['lammps_classic_mean']:#.4g} ± {d['lammps_classic_standard_error']:#.2g}")
     verdict = (f"difference {d['hopper_mean'] - d['lammps_mean']:+.3g} = {d['combined_errors_apart']:.2f} combined "
                f"standard errors ({d['combined_error']:.2g})")
     header = ["seed"] + [names[s] for s in sides]
@@ -419,7 +425,9 @@ def format_bench(d: dict) -> str:
     h, lm = d["hopper"], d["lammps"]
     return "\n".join([
         f"{d['deck']}: {d['particles']} spheres, {d['settle_steps']} settle + {d['discharge_steps']} discharge "
-        f"steps, median of {d['repeats']}",
+        f"steps, median of {d['repeats']}"
+        + (f", rolling resistance μ_r = {d['rolling_friction']:g}" if d["rolling_friction"] else "")
+        + f"; {d['machine']}, {d['date']}",
         "particle-steps/s        hopper      LAMMPS     ratio",
         f"  settling            {m(h['settle_particle_steps_per_second'])}  "
         f"{m(lm['settle_particle_steps_per_second'])}   {d['settle_ratio']:.2f}",

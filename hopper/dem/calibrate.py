@@ -1,49 +1,51 @@
 """Calibration of a DEM material for the radial stress field: its effective angle of internal friction φ (Jenike's
 δ), its wall friction angle φ_w and its bulk density in steady flow, measured with the scene's own contact laws
-(`hopper dem calibrate SCENE.toml`; docs/reference.md §13, where the derivation below is written out with its
-sources). The cells are those of hopper.dem.shearcell.
+(`hopper dem calibrate SCENE.toml`; docs/reference.md §13 writes the derivation out with its sources). The cells
+are those of hopper.dem.shearcell.
 
 **φ from steady simple shear.** A Lees–Edwards cell of the scene's particles (discs in 2D, spheres in 3D; the
-scene's diameters, dispersity, density and [contact] law; no gravity) is compacted isotropically to the pressure P,
-then sheared at constant normal stress σ_yy = P at the shear rate γ̇ of the inertial number
-I = γ̇ d / √(P/ρ_s) (d the mean diameter, ρ_s the particle density; GDR MiDi 2004, da Cruz et al. 2005 eq. 10): first
-at I = 1e-2 to reach a steady state cheaply, then at I = 1e-3 (quasi-static: μ_eff does not depend on the rate below
-it, GDR MiDi 2004 [S-exc]) and at a second, slower rate I/2. The time-averaged stress tensor of each block of strain
-(virial, hopper.dem.shearcell) gives, under the Jenike–Shield assumptions,
+scene's diameters, dispersity, density and [contact] law; no gravity) is compacted isotropically to the pressure
+P, then sheared at constant normal stress σ_yy = P at the shear rate γ̇ of the inertial number I = γ̇ d / √(P/ρ_s)
+(d the mean diameter, ρ_s the particle density; GDR MiDi 2004): first at I = 1e-2 to reach a steady state cheaply,
+then at I = 1e-3 (quasi-static: μ_eff does not depend on the rate below it, GDR MiDi 2004 [S-exc]) and at a second,
+slower rate I/2. The time-averaged stress tensor of each block of strain (virial, hopper.dem.shearcell) gives,
+under the Jenike–Shield assumptions,
 
     sin φ = (σ_1 − σ_3)/(σ_1 + σ_3)      [D; Jenike's effective yield locus, docs/reference.md §13.1]
 
-σ_1, σ_3 the major and minor principal stresses of the flow plane (x, y):
-(σ_xx + σ_yy)/2 ± √(((σ_xx − σ_yy)/2)² + σ_xy²). Assumptions: (1) the steady-state (effective) yield locus is a
-straight line through the origin, i.e. the material is cohesionless and φ does not depend on the stress level
-(dimensional analysis: with rigid grains the only stress scale is P itself; with soft grains φ may depend on the
-stiffness number κ, which is reported); (2) the material is Mohr–Coulomb: yield depends on σ_1 and σ_3 only, not on
-the intermediate stress (σ_zz in 3D simple shear), which is what lets a plane-strain measurement serve Jenike's cone,
-where the hoop stress is set equal to σ_1 (Haar–von Kármán); (3) coaxiality (principal axes of stress and of strain
-rate aligned): in simple shear it makes σ_xx = σ_yy, and then sin φ = σ_xy/σ_yy, not tan φ. The measured
-misalignment, the normal-stress difference and (3D) the intermediate stress parameter b = (σ_2 − σ_3)/(σ_1 − σ_3)
-are reported so that a user can see how far the DEM material is from these assumptions. Should σ_zz fall outside
-[σ_3, σ_1], φ is taken from the extreme principal stresses of the full tensor (and `phi_plane` says so).
+with σ_1, σ_3 = (σ_xx + σ_yy)/2 ± √(((σ_xx − σ_yy)/2)² + σ_xy²), the principal stresses of the flow plane (x, y).
+The assumptions:
+(1) the steady-state (effective) yield locus is a straight line through the origin: the material is cohesionless
+    and φ does not depend on the stress level (with rigid grains P is the only stress scale; with soft ones φ may
+    depend on the stiffness number κ, which is reported);
+(2) Mohr–Coulomb: yield depends on σ_1 and σ_3, not on the intermediate stress (σ_zz in 3D simple shear); this is
+    what lets a plane-strain measurement serve Jenike's cone, whose hoop stress is set equal to σ_1 (§2.1);
+(3) coaxiality of the principal axes of stress and strain rate: in simple shear it makes σ_xx = σ_yy, and then
+    sin φ = σ_xy/σ_yy, not tan φ.
+The misalignment (principal_angle, 45° if coaxial), the normal-stress difference and in 3D the intermediate stress
+parameter b = (σ_2 − σ_3)/(σ_1 − σ_3) are reported, to show how far the DEM material is from (2) and (3). Should
+σ_zz fall outside [σ_3, σ_1], φ is taken from the extreme principal stresses of the full tensor (`phi_plane`).
 
-**φ_w from a layer sheared along a wall.** A layer six (spheres) or eight (discs) diameters deep, periodic along the wall, lies on a
-flat plane with the scene's [wall_contact] law and under a rigid rough plate (the top layer of the compacted
-packing, frozen). The plate carries the normal load σ_w (servo) and moves along the wall at V = I √(P/ρ_s); at
-several loads the wall's shear stress τ_w and normal stress σ_w are averaged over the sliding (the sums of the
-particle–wall contact forces over the wall area). The wall yield locus τ_w = a + σ_w tan φ_w is fitted by least
-squares (every load alike) with and without its intercept a; φ_w is the slope through the origin, and the intercept (with its
-error) says whether the locus passes through it. Every wall contact obeys |F_t| ≤ μ_w max(F_n, 0) (hopper.dem.contact),
-so τ_w ≤ μ_w Σ max(F_n, 0)/A at every instant and φ_w ≤ arctan μ_w up to the (tiny) tensile dashpot forces
-[D, docs/reference.md §13.3]; equality would need every wall contact to slide. `slip` is the mean velocity along the
-wall of the particles touching it over V: near 1 the layer slides on the wall; well below 1 it shears inside
-(a wall rougher than the material), and φ_w is then the material's strength on that plane.
+**φ_w from a layer sliding along a wall.** A layer six (spheres) or eight (discs) diameters deep, periodic along
+the wall, lies on a flat plane with the scene's [wall_contact] law under a rigid rough plate (the top layer of the
+compacted packing, frozen). The plate carries the normal load σ_w (servo) and moves along the wall, first three
+diameters at I = 1e-2 (run-in), then at V = I √(P/ρ_s); at each load (0.5, 1 and 2 P) the wall's shear and normal
+stresses, the sums of the particle–wall contact forces over the wall area, are averaged over the sliding. The wall
+yield locus τ_w = a + σ_w tan φ_w is fitted by least squares (every load alike) with and without its intercept a;
+φ_w is the slope through the origin, and the intercept and its error say whether the locus passes through it.
+Every wall contact obeys |F_t| ≤ μ_w max(F_n, 0) (hopper.dem.contact; μ_w |F_n| with friction_limit "absolute"),
+so τ_w ≤ μ_w Σ max(F_n, 0)/A at every step and φ_w ≤ arctan μ_w up to the tensile dashpot forces
+(`friction_bound`; docs/reference.md §13.3); equality needs every wall contact to slide. `slip` is the mean
+velocity along the wall of the particles touching it, over V: near 1 the layer slides on the wall; well below 1 it
+shears inside (a wall rougher than the material), and φ_w is then set by the material's strength next to the wall.
 
-**Bulk density** in steady flow: solid fraction × ρ_s (area fraction for discs, per unit depth as the rest of the
-2D DEM), from the same blocks as φ.
+**Bulk density** in steady flow: solid fraction × ρ_s (the area fraction for discs, per unit depth as the rest of
+the 2D DEM), from the same blocks as φ.
 
-**Errors** are standard errors of the block means (`blocks` consecutive blocks of equal strain, or of equal
-sliding distance per load), which treats the blocks as independent; docs/reference.md §13.4 gives the block size
-check. The two rates must agree within two combined standard errors (`rates_agree`); `phi` is their
-inverse-variance weighted mean.
+**Errors** are standard errors of the means of consecutive blocks of equal strain (per rate) or sliding distance
+(per load), which treats the blocks as independent (docs/reference.md §13.4: the block length against the
+correlation of the stress). The two rates must agree within two combined standard errors (`rates_agree`); `phi`
+is their inverse-variance weighted mean.
 
 Units: SI (or the scene's consistent set); stresses in Pa inside, kPa in the results' JSON.
 """
@@ -51,7 +53,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Callable
 
 import numpy as np
@@ -112,7 +114,7 @@ class Protocol:
     strain: float = 1.0
     blocks: int = 5
     loads: tuple[float, ...] = (0.5, 1.0, 2.0)
-    run_in_slide: float = 1.0
+    run_in_slide: float = 3.0
     transient_slide: float = 0.2
     slide: float = 0.6
     wall_blocks: int = 3
@@ -136,7 +138,7 @@ class Protocol:
 
 #: a first look: fewer particles, shorter strains (`--quick`)
 QUICK = Protocol(particles=None, wall_particles=None, preshear_strain=0.6, transient_strain=0.05, strain=0.3,
-                 blocks=3, run_in_slide=1.0, transient_slide=0.1, slide=0.3, wall_blocks=3)
+                 blocks=3, run_in_slide=2.0, transient_slide=0.1, slide=0.3, wall_blocks=3)
 QUICK_PARTICLES = {2: 300, 3: 250}
 QUICK_WALL_PARTICLES = {2: 150, 3: 300}
 
@@ -148,10 +150,10 @@ def quick_protocol(dim: int) -> Protocol:
 # ---------------------------------------------------------------------------------------------- stress → φ
 def jenike_angle(sigma: np.ndarray, dim: int) -> dict:
     """φ (deg) from a compressive-positive stress tensor under the Jenike–Shield assumptions (module docstring):
-    sin φ = (σ_1 − σ_3)/(σ_1 + σ_3) with the principal stresses of the flow plane (x, y); in 3D the full tensor's if
-    σ_zz lies outside them. Also: stress_ratio σ_xy/σ_yy (μ_eff of the μ(I) literature), principal_angle (deg, of
-    σ_1 from the flow direction x; 45° when coaxial in simple shear), normal_stress_difference (σ_xx − σ_yy)/σ_yy,
-    intermediate (3D: b = (σ_2 − σ_3)/(σ_1 − σ_3) of the full tensor)."""
+    sin φ = (σ_1 − σ_3)/(σ_1 + σ_3) with the principal stresses of the flow plane (x, y); in 3D the full tensor's
+    if σ_zz lies outside them. Also: stress_ratio σ_xy/σ_yy (μ_eff of the μ(I) literature), principal_angle (deg,
+    of σ_1 from the flow direction x; 45° when coaxial in simple shear), normal_stress_difference
+    (σ_xx − σ_yy)/σ_yy, intermediate (3D: b = (σ_2 − σ_3)/(σ_1 − σ_3) of the full tensor)."""
     s = 0.5 * (sigma + sigma.T)
     sxx, syy, sxy = s[0, 0], s[1, 1], s[0, 1]
     centre = 0.5 * (sxx + syy)
@@ -625,7 +627,9 @@ def measure_phi_w(scene: Scene, protocol: Protocol, pressure: float, dt: float,
         ratio = [t / s for t, s in zip(tau, sig)]
         t_mean, t_err = _mean_error(tau)
         r_mean, r_err = _mean_error(ratio)
-        fn_pos = sum(b["wall_fn_positive"] for b in blocks)  # the Coulomb limit of each contact: μ_w max(F_n, 0)
+        # the Coulomb limit of each contact: μ_w max(F_n, 0), or μ_w |F_n| with friction_limit "absolute"
+        limit = "wall_fn_absolute" if scene.wall_law.friction_limit == "absolute" else "wall_fn_positive"
+        fn_pos = sum(b[limit] for b in blocks)
         fn = -sum(b["wall_fy"] for b in blocks)
         contacts = sum(b["wall_contacts"] for b in blocks)
         slip = sum(b["wall_contact_vx"] for b in blocks) / contacts / velocity if contacts > 0 else 0.0
@@ -697,6 +701,8 @@ def calibrate(scene: Scene, protocol: Protocol | None = None,
         message = (f"the two rates disagree: φ = {fast.phi:.2f} ± {fast.phi_error:.2f}° at I = "
                    f"{fast.inertial_number:.3g} and {slow.phi:.2f} ± {slow.phi_error:.2f}° at I = "
                    f"{slow.inertial_number:.3g}; the flow may not be steady yet (raise --strain)")
+    if wall is not None and wall_message(wall):
+        message += ("; " if message else "") + wall_message(wall)
     if scene.dim == 2 and scene.dispersity == 0:
         message += ("; " if message else "") + ("monodisperse discs crystallise under shear: φ is that of the "
                                                  "crystallised packing")
@@ -708,6 +714,24 @@ def calibrate(scene: Scene, protocol: Protocol | None = None,
         dt=dt, wall=wall, wall_friction=scene.wall_law.friction, protocol=protocol, particle_law=scene.particle_law,
         wall_law=scene.wall_law, density=scene.density, diameter=scene.diameter, dispersity=scene.dispersity,
         seed=scene.seed, wall_time=time.perf_counter() - start, message=message, steps=steps)
+
+
+#: below this slip (at any load) the layer is said not to slide on the wall
+MIN_SLIP = 0.8
+
+
+def wall_message(wall: WallResult) -> str:
+    """What to make of a wall result whose layer does not slide on the wall (slip < MIN_SLIP), or whose locus
+    misses the origin; "" when neither."""
+    slip = min(load.slip for load in wall.loads)
+    if slip < MIN_SLIP:
+        return (f"the layer does not slide on the wall (slip {slip:.2f}): the wall is about as rough as the material "
+                "or rougher, the layer shears next to it, and φ_w is that layer's strength, not a property of the "
+                "wall (Jenike's theory needs φ_w < φ)")
+    if not wall.through_origin:
+        return (f"the wall yield locus misses the origin (intercept {wall.intercept / 1e3:.3g} ± "
+                f"{wall.intercept_error / 1e3:.2g} kPa): the loads did not reach the same sliding state")
+    return ""
 
 
 def _weighted(values, errors) -> tuple[float, float]:

@@ -28,8 +28,9 @@ granular_model.cpp, read at lammps/lammps 6cdae563 and 14dc2fb1; an elastic-plas
 type C of Ai, Chen, Rotter & Ooi 2011, Powder Technol. 206: 269): a spring K_r and a dashpot C_r on the rolling
 displacement ξ_r, integrated from the rolling velocity v_rl = R* (ω_i − ω_j) × n (Wang et al. 2015, Particuology 23:
 49, eq. 31), F_r = −K_r ξ_r − C_r v_rl, capped at |F_r| ≤ μ_r F_n (ξ_r reset to the value that gives the cap, as for
-the tangential spring); the torque R* n × F_r acts on i and its opposite on j (no force). ξ_r is rotated into the
-tangent plane every step keeping its length (as LAMMPS does). μ_r = 0 switches it off. K_r = rolling_stiffness_ratio
+the tangential spring); the torque R* n × F_r acts on i and its opposite on j (no force). ξ_r follows the turning
+contact normal as the tangential displacement does: projected onto the tangent plane, or with tangential_history
+"rotated" projected and rescaled to its length (as LAMMPS does). μ_r = 0 switches it off. K_r = rolling_stiffness_ratio
 × K and C_r = rolling_damping_ratio × C.
 
 Hertz option: every contact force (the springs and the dashpots, rolling included) is multiplied by √(δ R*),
@@ -112,7 +113,7 @@ class ContactLaw:
     granular`. Walls always take R (as both LAMMPS wall models).
     tangential_history: "projected" (default, as LAMMPS gran/hooke/history): the displacement projected onto the
     new tangent plane every step; "rotated": projected and scaled back to its old length, as LAMMPS's granular
-    `linear_history` (Luding 2008 eq. 17).
+    `linear_history` (Luding 2008 eq. 17) and `rolling sds`. The rolling displacement follows the same rule.
     """
 
     stiffness: float
@@ -281,16 +282,22 @@ def pair_force(kn, kt, an, bn, at, bt, mu, hertz, onset, fabs, rotate, meff, ref
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")
-def rolling_torque(kr, ar, br, mur, hertz, fabs, meff, reff, delta, fn, nx, ny, nz, wx, wy, wz, rx, ry, rz, dt):
+def rolling_torque(kr, ar, br, mur, hertz, fabs, rotate, meff, reff, delta, fn, nx, ny, nz, wx, wy, wz, rx, ry, rz,
+                   dt):
     """Rolling-resistance torque on particle i from one contact (LAMMPS `rolling sds`, module docstring), and the
     updated rolling history.
 
-    kr, ar, br, mur are the packed law's rolling slots (C_r = ar m* + br √m*), fabs its friction-limit flag; fn the
-    contact's normal force (the cap is μ_r max(F_n, 0), or μ_r |F_n|, as for the tangential force); w = ω_i − ω_j;
-    r the rolling displacement history.
+    kr, ar, br, mur are the packed law's rolling slots (C_r = ar m* + br √m*), fabs its friction-limit flag, rotate
+    its history flag (the rolling displacement follows the turning normal as the tangential one does: projected
+    onto the tangent plane, or with `rotate` projected and rescaled to its length when its normal part matters, as
+    LAMMPS does); fn the contact's normal force (the cap is μ_r max(F_n, 0), or μ_r |F_n|, as for the tangential
+    force); w = ω_i − ω_j; r the rolling displacement history.
     Returns (tx, ty, tz, rx, ry, rz): the torque on i (the partner gets −t) and the new history.
     """
-    gr = ar * meff + br * math.sqrt(meff)
+    sm = math.sqrt(meff)
+    gr = ar * meff + br * sm
+    # C_r/K_r for the slider's reset (unchanged by Hertz: both scale by √(δR*)), from the law's invariant ratios
+    a = (ar / kr) * meff + (br / kr) * sm if kr > 0.0 else 0.0
     if hertz != 0.0:
         h = math.sqrt(delta * reff)
         kr *= h
@@ -301,7 +308,11 @@ def rolling_torque(kr, ar, br, mur, hertz, fabs, meff, reff, delta, fn, nx, ny, 
     vy = reff * (wz * nx - wx * nz)
     vz = reff * (wx * ny - wy * nx)
     rn = rx * nx + ry * ny + rz * nz
-    if abs(rn) * kr > FRAME_EPS * frcrit:  # rotate into the tangent plane, keeping the length
+    if rotate == 0.0:
+        rx -= rn * nx
+        ry -= rn * ny
+        rz -= rn * nz
+    elif abs(rn) * kr > FRAME_EPS * frcrit:  # rotate into the tangent plane, keeping the length
         mag = math.sqrt(rx * rx + ry * ry + rz * rz)
         rx -= rn * nx
         ry -= rn * ny
@@ -320,10 +331,11 @@ def rolling_torque(kr, ar, br, mur, hertz, fabs, meff, reff, delta, fn, nx, ny, 
     f2 = fx * fx + fy * fy + fz * fz
     if f2 > frcrit * frcrit:
         if rx * rx + ry * ry + rz * rz > 0.0 and kr > 0.0:
+            # ξ_r = −(cap F_r/|F_r| + C_r v_rl)/K_r (LAMMPS), written as for the tangential history: one division
             ratio = frcrit / math.sqrt(f2)
-            rx = -(ratio * fx + gr * vx) / kr
-            ry = -(ratio * fy + gr * vy) / kr
-            rz = -(ratio * fz + gr * vz) / kr
+            rx = ratio * (rx + a * vx) - a * vx
+            ry = ratio * (ry + a * vy) - a * vy
+            rz = ratio * (rz + a * vz) - a * vz
             fx *= ratio
             fy *= ratio
             fz *= ratio
@@ -361,9 +373,9 @@ def contact_force(law, meff, reff, delta, nx, ny, nz, vrx, vry, vrz, wx, wy, wz,
     ty = 0.0
     tz = 0.0
     if law[MUR] > 0.0:
-        tx, ty, tz, r0, r1, r2 = rolling_torque(law[KR], law[AR], law[BR], law[MUR], law[HERTZ], law[FABS], meff,
-                                                reff, delta, fn, nx, ny, nz, wx, wy, wz, hist[k, 3], hist[k, 4],
-                                                hist[k, 5], dt)
+        tx, ty, tz, r0, r1, r2 = rolling_torque(law[KR], law[AR], law[BR], law[MUR], law[HERTZ], law[FABS],
+                                                law[ROTATE], meff, reff, delta, fn, nx, ny, nz, wx, wy, wz,
+                                                hist[k, 3], hist[k, 4], hist[k, 5], dt)
         hist[k, 3] = r0
         hist[k, 4] = r1
         hist[k, 5] = r2

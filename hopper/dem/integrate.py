@@ -177,6 +177,7 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_hist, w
     width = nb_hist.shape[1]  # cells.HIST, or HIST_SLIDING without rolling resistance: the flag is the last slot
     touch = width - 1
     half_overlap = 0.5 * pp[ARM]  # torque_arm "contact_point": lever R − δ/2
+    need_reff = mur > 0.0
     for i in range(n):
         k0 = nb_start[i]
         k1 = nb_start[i + 1]
@@ -190,9 +191,12 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_hist, w
         vxi = v[i, 0]
         vyi = v[i, 1]
         vzi = v[i, 2]
-        wxi = ri * w[i, 0]
-        wyi = ri * w[i, 1]
-        wzi = ri * w[i, 2]
+        wi0 = w[i, 0]
+        wi1 = w[i, 1]
+        wi2 = w[i, 2]
+        wxi = ri * wi0
+        wyi = ri * wi1
+        wzi = ri * wi2
         fxi = 0.0
         fyi = 0.0
         fzi = 0.0
@@ -218,8 +222,13 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_hist, w
             ny = dy * rinv
             nz = dz * rinv
             mj = mass[j]
-            meff = mi * mj / (mi + mj)
-            reff = ri * rj / rs
+            if need_reff:  # m* and R* with one division (rolling resistance needs R* on every contact)
+                inv = 1.0 / ((mi + mj) * rs)
+                meff = mi * mj * rs * inv
+                reff = ri * rj * (mi + mj) * inv
+            else:
+                meff = mi * mj / (mi + mj)
+                reff = ri * rj / rs
             # sum of the two particles' R ω, crossed with n: rolling part of the contact-point velocity
             sx = wxi + rj * w[j, 0]
             sy = wyi + rj * w[j, 1]
@@ -249,25 +258,26 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_hist, w
             if half_overlap != 0.0:
                 ai -= half_overlap * (rs - r)
                 aj -= half_overlap * (rs - r)
-            txi -= ai * cx
-            tyi -= ai * cy
-            tzi -= ai * cz
-            tq[j, 0] -= aj * cx
-            tq[j, 1] -= aj * cy
-            tq[j, 2] -= aj * cz
-            if mur > 0.0:
+            if mur > 0.0:  # rolling resistance: its torque joins the tangential one (one update of tq[j])
                 rtx, rty, rtz, h0, h1, h2 = rolling_torque(
-                    kr, ar, br, mur, hertz, fabs, meff, reff, rs - r, fn, nx, ny, nz, w[i, 0] - w[j, 0],
-                    w[i, 1] - w[j, 1], w[i, 2] - w[j, 2], nb_hist[k, 3], nb_hist[k, 4], nb_hist[k, 5], dt)
+                    kr, ar, br, mur, hertz, fabs, rotate, meff, reff, rs - r, fn, nx, ny, nz, wi0 - w[j, 0],
+                    wi1 - w[j, 1], wi2 - w[j, 2], nb_hist[k, 3], nb_hist[k, 4], nb_hist[k, 5], dt)
                 nb_hist[k, 3] = h0
                 nb_hist[k, 4] = h1
                 nb_hist[k, 5] = h2
-                txi += rtx
-                tyi += rty
-                tzi += rtz
-                tq[j, 0] -= rtx
-                tq[j, 1] -= rty
-                tq[j, 2] -= rtz
+                txi += rtx - ai * cx
+                tyi += rty - ai * cy
+                tzi += rtz - ai * cz
+                tq[j, 0] -= aj * cx + rtx
+                tq[j, 1] -= aj * cy + rty
+                tq[j, 2] -= aj * cz + rtz
+            else:
+                txi -= ai * cx
+                tyi -= ai * cy
+                tzi -= ai * cz
+                tq[j, 0] -= aj * cx
+                tq[j, 1] -= aj * cy
+                tq[j, 2] -= aj * cz
         f[i, 0] += fxi
         f[i, 1] += fyi
         f[i, 2] += fzi
@@ -315,8 +325,8 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_hist, w
             tq[i, 2] -= ri * (nx * fty - ny * ftx)
             if mur > 0.0:
                 rtx, rty, rtz, h0, h1, h2 = rolling_torque(
-                    kr, ar, br, mur, hertz, fabs, mass[i], wall_reff(walls[q], ri, x[i, 0], x[i, 1], x[i, 2]), ri - d,
-                    fn, nx, ny, nz, w[i, 0], w[i, 1], w[i, 2], wh[i, q, 3], wh[i, q, 4], wh[i, q, 5], dt)
+                    kr, ar, br, mur, hertz, fabs, rotate, mass[i], wall_reff(walls[q], ri, x[i, 0], x[i, 1], x[i, 2]),
+                    ri - d, fn, nx, ny, nz, w[i, 0], w[i, 1], w[i, 2], wh[i, q, 3], wh[i, q, 4], wh[i, q, 5], dt)
                 wh[i, q, 3] = h0
                 wh[i, q, 4] = h1
                 wh[i, q, 5] = h2

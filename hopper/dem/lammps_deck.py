@@ -5,7 +5,7 @@ runs it (hopper.dem.lammps_engine); the deck is kept beside the results so that 
 Translation (LAMMPS 2025.7 syntax, read in its documentation and source; docs/reference.md §10.4):
 
 * units si; atom_style sphere; 3D spheres, or 2D discs (`dimension 2`, z periodic, `fix nve/sphere disc`,
-  `fix enforce2d`). Masses are hopper's to the last bit: each atom's density is m/(4/3 π R³), as LAMMPS's
+  `fix enforce2d`). Masses are hopper's to rounding (5e-16): each atom's density is m/(4/3 π R³), as LAMMPS's
   read_data computes the mass of a sphere in 2D and 3D alike.
 * contact law: `pair_style granular` with `hooke K ε damping coeff_restitution` (C = 2ζ√(m*K), hopper's
   restitution law exactly) or `hooke K γ_n damping mass_velocity` (C = m* γ_n), `tangential linear_history K_t
@@ -155,6 +155,46 @@ def write_data(path: str, scene: Scene, x: np.ndarray, v: np.ndarray, w: np.ndar
     lines += [f"{i + 1} {_g(v[i, 0])} {_g(v[i, 1])} {_g(v[i, 2])} {_g(w[i, 0])} {_g(w[i, 1])} {_g(w[i, 2])}"
               for i in range(len(rad))]
     write_text(path, "\n".join(lines) + "\n", "LAMMPS data file")
+
+
+#: the columns read_dump needs (a `dump custom` or `write_dump all custom` with these keywords, any order)
+DUMP_COLUMNS = ("id", "x", "y", "z", "vx", "vy", "vz", "omegax", "omegay", "omegaz", "radius", "mass")
+
+
+def dump_command(path: str) -> str:
+    """The LAMMPS command that writes the current state as read_dump reads it."""
+    return f"write_dump all custom {path} {' '.join(DUMP_COLUMNS)} modify format float %.17g"
+
+
+def read_dump(path: str, n: int | None = None) -> dict:
+    """The last frame of a LAMMPS text dump with DUMP_COLUMNS, as hopper's arrays indexed by atom ID − 1: x, v, w
+    (n, 3), rad, mass (n,), active (1 for the atoms in the frame), step. `n`: the number of particles (default:
+    the largest ID)."""
+    with open(path, encoding="utf-8") as fh:
+        lines = fh.read().splitlines()
+    starts = [k for k, line in enumerate(lines) if line.startswith("ITEM: TIMESTEP")]
+    if not starts:
+        raise InvalidInput(f"{path!r} is not a LAMMPS dump (no ITEM: TIMESTEP)")
+    frame = lines[starts[-1]:]
+    step = int(frame[1])
+    count = int(frame[3])
+    head = next(k for k, line in enumerate(frame) if line.startswith("ITEM: ATOMS"))
+    names = frame[head].split()[2:]
+    missing = [c for c in DUMP_COLUMNS if c not in names]
+    if missing:
+        raise InvalidInput(f"{path!r}: the dump has no column {missing[0]!r} (it needs {' '.join(DUMP_COLUMNS)})")
+    table = np.array([[float(v) for v in line.split()] for line in frame[head + 1: head + 1 + count]])
+    col = {c: table[:, names.index(c)] for c in DUMP_COLUMNS}
+    ids = col["id"].astype(np.int64) - 1
+    n = int(ids.max()) + 1 if n is None else n
+    out = {"x": np.zeros((n, 3)), "v": np.zeros((n, 3)), "w": np.zeros((n, 3)), "rad": np.zeros(n),
+           "mass": np.zeros(n), "active": np.zeros(n, np.int8), "step": step}
+    for key, cols in (("x", ("x", "y", "z")), ("v", ("vx", "vy", "vz")), ("w", ("omegax", "omegay", "omegaz"))):
+        out[key][ids] = np.column_stack([col[c] for c in cols])
+    out["rad"][ids] = col["radius"]
+    out["mass"][ids] = col["mass"]
+    out["active"][ids] = 1
+    return out
 
 
 def box(scene: Scene) -> tuple[np.ndarray, np.ndarray]:

@@ -1,8 +1,10 @@
 """Periodic shear cells for calibrating a DEM material (hopper.dem.calibrate; docs/reference.md §13).
 
-Two cells share one compiled kernel, the contact law of hopper.dem.contact and the integration scheme of
-hopper.dem.integrate (velocity Verlet; the dashpots and the tangential history see the predicted velocity
-v(t) + dt F(t)/m, docs/reference.md §11.2), so that a material is sheared with exactly the law of its scene:
+Two cells share one compiled kernel. Every contact is hopper.dem.contact.contact_force (normal, tangential and
+rolling, from the scene's packed law; the tangential force of a pair acts on the lever R, or R − δ/2 with
+torque_arm "contact_point", and of a wall contact on R, as in hopper.dem.integrate) and the
+integration is that of hopper.dem.integrate (velocity Verlet; the dashpots and the histories see the predicted
+velocity v(t) + dt F(t)/m, docs/reference.md §11.2), so that a material is sheared with the law of its scene:
 
 * **bulk** (`le = True`): a box periodic in x (and z in 3D) and, through Lees–Edwards images, in y. The image of the
   box above is displaced by `offset` in x and moves at U = γ̇ L_y (Lees & Edwards 1972): a particle leaving through
@@ -26,11 +28,11 @@ the load on the piston or the plate over the wall area. With a proportional gain
 f the force on particle i from j, l = x_i − x_j the branch vector (through the nearest image), V the box volume
 (area in 2D: discs are per unit depth). Particle volumes over V give the solid fraction.
 
-**Neighbour lists.** Cells of edge ≥ d_max + skin; a pair is listed if its nearest image is within R_i + R_j + skin.
+**Neighbour lists.** Cells of edge ≥ 2 R_max + skin; a pair is listed if its nearest image is within R_i + R_j + skin.
 Displacements are tracked relative to the affine motion of the box (shear and dilation); the list is rebuilt when
 2 max|u_non-affine| + r_cut (γ̇ Δt + Σ |ln s|) reaches the skin, which bounds the relative motion of every pair
-(across the Lees–Edwards boundary too: the shifted image moves with the affine field). Tangential histories are
-carried over from the old list.
+(across the Lees–Edwards boundary too: the shifted image moves with the affine field). Contact histories
+(tangential and rolling, hopper.dem.cells.HIST slots) are carried over from the old list.
 
 Array slots are the constants below. Units are those of the scene (SI, or any consistent set).
 """
@@ -42,7 +44,7 @@ import numba as nb
 import numpy as np
 
 from hopper.dem.cells import HIST
-from hopper.dem.contact import H_TOUCH, contact_force
+from hopper.dem.contact import ARM, H_TOUCH, contact_force
 from hopper.dem.integrate import uniform
 
 # c (float64): the cell's parameters and state
@@ -293,6 +295,7 @@ def compute_forces(x, v, w, f, tq, rad, mass, kind, nb_start, nb_j, nb_hist, wh,
     u = c[RATE] * ly
     le = c[LE] != 0.0
     dim3 = c[DIM] == 3.0
+    half_overlap = 0.5 * pp[ARM]  # torque_arm "contact_point": a pair's lever is R − δ/2
     for i in range(n):
         for a in range(3):
             f[i, a] = 0.0
@@ -344,12 +347,14 @@ def compute_forces(x, v, w, f, tq, rad, mass, kind, nb_start, nb_j, nb_hist, wh,
             cx = ny * ftz - nz * fty
             cy = nz * ftx - nx * ftz
             cz = nx * fty - ny * ftx
-            tq[i, 0] += tx - ri * cx
-            tq[i, 1] += ty - ri * cy
-            tq[i, 2] += tz - ri * cz
-            tq[j, 0] -= tx + rj * cx
-            tq[j, 1] -= ty + rj * cy
-            tq[j, 2] -= tz + rj * cz
+            ai = ri - half_overlap * (rs - r)
+            aj = rj - half_overlap * (rs - r)
+            tq[i, 0] += tx - ai * cx
+            tq[i, 1] += ty - ai * cy
+            tq[i, 2] += tz - ai * cz
+            tq[j, 0] -= tx + aj * cx
+            tq[j, 1] -= ty + aj * cy
+            tq[j, 2] -= tz + aj * cz
             s00 += fx * dx
             s01 += fx * dy
             s02 += fx * dz

@@ -252,6 +252,7 @@ def test_wall_friction_rises_with_the_wall_material_and_is_capped_by_the_bulk(wa
         assert min(load.slip for load in wall.loads) > 0.8
     assert rough.phi_w < 25.0
     assert max(load.slip for load in rough.loads) < 0.5
+    assert "does not slide" in C.wall_message(rough) and C.wall_message(smooth) == ""
 
 
 # ------------------------------------------------------------------------------------------- reproducibility

@@ -207,3 +207,21 @@ def test_engines_agree_on_the_discharge_rate_over_fill_seeds(tmp_path):
     combined = math.hypot(*errors.values())
     assert abs(means["hopper"] - means["lammps"]) < 2 * combined
     assert means["hopper"] == pytest.approx(means["lammps"], rel=0.1)
+
+
+def test_a_state_goes_to_lammps_and_comes_back_unchanged(tmp_path):
+    """hopper's particles written as a LAMMPS data file (write_data), read by LAMMPS, written back as a dump
+    (dump_command) and read into hopper's arrays (read_dump): positions, velocities, spins and radii to the last
+    bit, masses to rounding (LAMMPS computes them from a density: 4/3 π R³ ρ)."""
+    sim = settled(scene_with(CONE, particles={"dispersity": 0.1}), 2000)
+    s = sim.system
+    rng = np.random.default_rng(1)
+    w = rng.standard_normal(s.x.shape)
+    L = lammps_instance(sim.scene, s.x, s.v, w, str(tmp_path))
+    L.command(lammps_deck.dump_command(str(tmp_path / "state.dump")))
+    L.close()
+    back = lammps_deck.read_dump(str(tmp_path / "state.dump"), len(s.rad))
+    for key, mine in (("x", s.x), ("v", s.v), ("w", w), ("rad", s.rad)):
+        assert np.array_equal(back[key], mine), key
+    assert np.allclose(back["mass"], s.mass, rtol=1e-15, atol=0)  # measured: 4.4e-16
+    assert back["active"].all() and back["step"] == 0

@@ -148,17 +148,22 @@ def test_rolling_torque_never_exceeds_its_cap(mu_r, kr, gr, delta, vr, w, hist, 
     assert h[0, 6] == 1.0
 
 
-@pytest.mark.xfail(strict=False, reason="open (issue 8): on a clean checkout at 4e35f86 the mu_r = 0.3 heap came out "
-                   "18.0 deg against 18.9 deg at mu_r = 0, no rise; the 26.9 deg below was measured in a working tree")
 def test_angle_of_repose_of_a_poured_pile_rises_with_rolling_resistance():
-    """800 discs poured from a funnel onto a rough floor (hopper.dem.repose): rolling resistance steepens the heap
-    ("increasing rolling friction coefficient ... increases the angle of repose", Zhou et al. 2001, Phys. Rev. E
-    64: 021301, abstract). Measured (seed 1): 18.8° at μ_r = 0, 26.9° at μ_r = 0.3 (flank-to-flank spread 0.3°;
-    seed-to-seed scatter is larger, about 1-2°, see `hopper bench dem --repose`), so a rise of at least 4° is
-    asked. Both heaps are real ones: their tops reach the outlet, 12 diameters up."""
+    """800 discs poured from a funnel onto a rough floor (hopper.dem.repose), three fills at each μ_r: rolling
+    resistance steepens the heap ("increasing rolling friction coefficient ... increases the angle of repose", Zhou
+    et al. 2001, Phys. Rev. E 64: 021301, abstract). One heap's two flanks differ by up to 3° and fills scatter by
+    about 1°, so the means of three fills are compared: measured (fills 1-3) 17.0° at μ_r = 0 and 23.1° at
+    μ_r = 0.3, 6.3 combined standard errors apart; asked: a rise of at least 3° and of three combined
+    standard errors. Both heaps are real ones: their tops reach the outlet, 12 diameters up."""
     from hopper.dem.repose import angle_of_repose, pile_scene
-    flat = angle_of_repose(pile_scene(2, 800, rolling_friction=0.0, outlet=12.0))
-    steep = angle_of_repose(pile_scene(2, 800, rolling_friction=0.3, outlet=12.0))
-    for pile in (flat, steep):
-        assert pile["height"] == pytest.approx(12.0, rel=0.1) and 10.0 < pile["angle"] < 40.0
-    assert steep["angle"] > flat["angle"] + 4.0
+    means, errors = {}, {}
+    for mu_r in (0.0, 0.3):
+        angles = []
+        for seed in (1, 2, 3):
+            pile = angle_of_repose(pile_scene(2, 800, rolling_friction=mu_r, outlet=12.0, seed=seed))
+            assert pile["height"] == pytest.approx(12.0, rel=0.1) and 10.0 < pile["angle"] < 40.0
+            angles.append(pile["angle"])
+        means[mu_r] = float(np.mean(angles))
+        errors[mu_r] = float(np.std(angles, ddof=1) / math.sqrt(len(angles)))
+    rise = means[0.3] - means[0.0]
+    assert rise > 3.0 and rise > 3.0 * math.hypot(errors[0.0], errors[0.3])
