@@ -146,7 +146,7 @@ def annotate(data: Mapping, plane: bool = False, overrides: Mapping[str, str] | 
 UNITS.update({
     # hopper dem run (hopper.dem.simulate.DemResult.to_dict); 2D scenes are per metre of depth (plane=True)
     "mass_flow_rate": "kg/s", "mass_flow_rate_error": "kg/s", "window": "s", "run_end": TEXT,
-    "flow_pattern": TEXT, "flow_pattern_metric": DIMENSIONLESS, "flow_pattern_reason": TEXT,
+    "flow_pattern": TEXT, "flow_pattern_metric": DIMENSIONLESS, "flow_pattern_metric_error": DIMENSIONLESS, "flow_pattern_reason": TEXT,
     "flow_pattern_metric_definition": TEXT, "mass_flow_threshold": DIMENSIONLESS, "slab_ratios": DIMENSIONLESS,
     "beverloo": TEXT, "k": DIMENSIONLESS, "rose_tanaka": TEXT, "bulk_solid_fraction": DIMENSIONLESS,
     "particle_steps_per_second": "1/s", "settle_particle_steps_per_second": "1/s",

@@ -1,6 +1,8 @@
 """The README's claims are reproduced: every table of measured numbers is printed by the command named beside it,
 and the quick ones are regenerated here and compared (timings and the machine line excepted, which vary); the
-Python example runs; the outputs quoted from commands are what the commands print."""
+Python example runs; the outputs quoted from commands are what the commands print. DEM measurements
+(`<!-- measured: ... -->`) take minutes to an hour: their commands are checked to exist with the options named, and
+their tables to carry the machine and the date."""
 import doctest
 import re
 import shlex
@@ -13,7 +15,7 @@ from hopper.cli import main
 
 README = Path(__file__).resolve().parents[1] / "README.md"
 TEXT = README.read_text(encoding="utf-8")
-BLOCK = re.compile(r"<!-- (table|output|timings): (hopper [^>]*?) -->\n(.*?)<!-- /\1 -->", re.S)
+BLOCK = re.compile(r"<!-- (table|output|timings|measured): (hopper [^>]*?) -->\n(.*?)<!-- /\1 -->", re.S)
 BLOCKS = BLOCK.findall(TEXT)
 TIMING = re.compile(r"\b\d+(\.\d+)?(–\d+(\.\d+)?)? (ms|µs|s)\b")
 #: extra arguments that change only the number of timed repetitions (the errors and values are deterministic)
@@ -57,6 +59,20 @@ def test_quoted_outputs_are_what_the_commands_print(kind, command, body, tmp_pat
     for line in body.strip().splitlines():
         if not line.startswith("```"):
             assert line in printed, line
+
+
+@pytest.mark.parametrize("kind, command, body", [b for b in BLOCKS if b[0] == "measured"],
+                         ids=[b[1] for b in BLOCKS if b[0] == "measured"])
+def test_measured_tables_name_a_command_that_exists(kind, command, body):
+    """The command's subcommands resolve and every option it names is in its --help; the table says where and
+    when it was measured (the last line the commands print: machine, date)."""
+    words = shlex.split(command)[1:]
+    path = [w for w in words if not w.startswith("-")][:2]
+    result = CliRunner().invoke(main, path + ["--help"])
+    assert result.exit_code == 0, (command, result.output)
+    for option in (w for w in words if w.startswith("--")):
+        assert option in result.output, (command, option)
+    assert re.search(r"\d{4}-\d{2}-\d{2}\.?$", body.strip()), command
 
 
 def test_timing_tables_carry_their_machine_and_date():

@@ -42,7 +42,9 @@ def _format(r: dict, plane: bool) -> str:
     else:
         beverloo = f"does not apply: {hi['reason']}"
     metric = r["flow_pattern_metric"]
-    pattern = (f"{r['flow_pattern']}  (wall/centre velocity ratio {metric:.3f}, mass flow if >= "
+    err = r["flow_pattern_metric_error"]
+    pattern = (f"{r['flow_pattern']}  (wall/centre velocity ratio {metric:.3f}"
+               f"{'' if err is None else f' ± {err:.2g}'}, mass flow if >= "
                f"{r['mass_flow_threshold']:g})" if metric is not None
                else f"{r['flow_pattern']}: {r['flow_pattern_reason']}")
     mps = lambda x: "n/a" if x is None else f"{x / 1e6:.2f}"  # noqa: E731

@@ -10,7 +10,8 @@ particles within `band` of the axis, averaged over N_SLABS equal height slabs be
 the converging section (height H; for a flat-bottomed bin H = (width − outlet)/2, see Scene.section),
 time-averaged over the steady window. Funnel flow has a stagnant layer on the wall (R ≈ 0);
 in mass flow everything moves (R of order one). The flow is called "mass" when R ≥ mass_flow_threshold (scene key
-measure.mass_flow_threshold, default 0.1) and "funnel" otherwise.
+measure.mass_flow_threshold, default 0.1) and "funnel" otherwise. Its standard error (`metric_error`) comes from
+the steady window cut into measure.blocks consecutive blocks, as for the discharge rate.
 """
 from __future__ import annotations
 
@@ -183,25 +184,47 @@ def fields(acc: np.ndarray, layout: dict, dim: int) -> dict:
             "solid_fraction": g[..., 0] / (bin_vol * n), "v_radial": vr, "v_vertical": vh, "samples": int(acc[-1])}
 
 
+def _slab_ratios(acc: np.ndarray, layout: dict) -> list[float]:
+    """R of every height slab of an accumulator that has particles at the wall and particles moving down on the
+    axis."""
+    base = layout["nr"] * layout["nh"] * 4
+    s = acc[base: base + 4 * N_SLABS].reshape(N_SLABS, 4)
+    return [float((wall_mv / wall_m) / (cen_mv / cen_m)) for wall_m, wall_mv, cen_m, cen_mv in s
+            if wall_m > 0 and cen_m > 0 and cen_mv < 0]
+
+
+def metric_error(epochs: list[np.ndarray], layout: dict, blocks: int) -> float | None:
+    """Standard error of the flow-pattern metric R from the steady window cut into `blocks` consecutive blocks of
+    field epochs (each epoch: EPOCH of the contents discharged, in order): R of each block, their standard
+    deviation over √(number of blocks), the blocks treated as independent. None with fewer than two blocks that
+    have an R."""
+    groups = np.array_split(np.arange(len(epochs)), min(blocks, len(epochs)))
+    values = []
+    for g in groups:
+        if len(g) == 0:
+            continue
+        ratios = _slab_ratios(np.sum([epochs[k] for k in g], axis=0), layout)
+        if ratios:
+            values.append(float(np.mean(ratios)))
+    if len(values) < 2:
+        return None
+    return float(np.std(values, ddof=1) / math.sqrt(len(values)))
+
+
 def flow_pattern(acc: np.ndarray, layout: dict, threshold: float) -> dict:
     """The flow-pattern metric R (module docstring) and the verdict "mass" / "funnel", or "undetermined" with
     metric None; `flow_pattern_reason` says how the verdict was reached, or why there is none."""
-    base = layout["nr"] * layout["nh"] * 4
-    s = acc[base: base + 4 * N_SLABS].reshape(N_SLABS, 4)
     out = {"flow_pattern": "undetermined", "flow_pattern_metric": None, "slab_ratios": []}
     if acc[-1] == 0:
         return {**out, "flow_pattern_reason": "no samples in the steady window (the discharge did not reach it)"}
-    ratios = []
-    for wall_m, wall_mv, cen_m, cen_mv in s:
-        if wall_m > 0 and cen_m > 0 and cen_mv < 0:
-            ratios.append((wall_mv / wall_m) / (cen_mv / cen_m))
+    ratios = _slab_ratios(acc, layout)
     if not ratios:
         return {**out, "flow_pattern_reason": "in no height slab were there particles at the wall and particles "
                                               "moving down on the axis during the steady window"}
     metric = float(np.mean(ratios))
     mass = metric >= threshold
     return {"flow_pattern": "mass" if mass else "funnel", "flow_pattern_metric": metric,
-            "slab_ratios": [float(r) for r in ratios],
+            "slab_ratios": ratios,
             "flow_pattern_reason": (f"wall/centre velocity ratio {metric:.3g} {'≥' if mass else '<'} "
                                     f"mass_flow_threshold {threshold:g} ({len(ratios)} of {N_SLABS} slabs)")}
 

@@ -99,6 +99,7 @@ class DemResult:
     run_end: str
     flow_pattern: str
     flow_pattern_metric: float | None
+    flow_pattern_metric_error: float | None
     flow_pattern_reason: str
     mass_flow_threshold: float
     slab_ratios: tuple
@@ -408,8 +409,11 @@ class Simulation:
         acc = self.window_fields()
         if meas["fields"]:
             pattern = measure.flow_pattern(acc, self.layout, meas["mass_flow_threshold"])
+            window = [self.epochs[e] for e in sorted(self.epochs) if self._in_window(e)]
+            pattern["error"] = (measure.metric_error(window, self.layout, meas["blocks"])
+                                if pattern["flow_pattern_metric"] is not None else None)
         else:
-            pattern = {"flow_pattern": "undetermined", "flow_pattern_metric": None, "slab_ratios": [],
+            pattern = {"flow_pattern": "undetermined", "flow_pattern_metric": None, "error": None, "slab_ratios": [],
                        "flow_pattern_reason": "measure.fields = false: the velocity fields were not sampled"}
         bev = []
         for k, half in ((measure.BEVERLOO_K_RANGE[1], math.pi / 2), (measure.BEVERLOO_K_RANGE[0], math.pi / 2),
@@ -431,7 +435,8 @@ class Simulation:
             window=(rate["t_start"], rate["t_end"]) if rate["rate"] is not None else None,
             status=rate["status"], reason=rate["reason"], run_end=self.run_end(),
             flow_pattern=pattern["flow_pattern"], flow_pattern_metric=pattern["flow_pattern_metric"],
-            flow_pattern_reason=pattern["flow_pattern_reason"], mass_flow_threshold=meas["mass_flow_threshold"],
+            flow_pattern_metric_error=pattern["error"], flow_pattern_reason=pattern["flow_pattern_reason"],
+            mass_flow_threshold=meas["mass_flow_threshold"],
             slab_ratios=tuple(pattern["slab_ratios"]), beverloo=tuple(bev),
             bulk_solid_fraction=self.bulk_fraction,
             particle_steps_per_second=_rate(ts[2] + td[2], wall),

@@ -175,3 +175,21 @@ def test_extxyz_round_trip(tmp_path):
     with open(p) as fh:
         fh.readline()
         assert fh.readline().startswith("Properties=species:S:1:pos:R:3")
+
+
+def test_metric_error_is_the_scatter_of_block_metrics():
+    """Blocks of the steady window with wall/centre ratios 0.4, 0.6, 0.4, 0.6 (one epoch each): the standard error
+    is their standard deviation over √4, 0.0577; equal blocks give 0; a single block gives none."""
+    hs = np.linspace(2.5, 7.5, 6)
+
+    def epoch(wall_speed):
+        x, v = [], []
+        for h in hs:
+            x += [[0.5, h, 0], [3.0 + h - 1.0, h, 0]]
+            v += [[0, -1.0, 0], [0, -wall_speed, 0]]
+        return _acc(2, x, v)
+
+    epochs, layout = zip(*(epoch(w) for w in (0.4, 0.6, 0.4, 0.6)))
+    assert measure.metric_error(list(epochs), layout[0], 4) == pytest.approx(np.std([0.4, 0.6] * 2, ddof=1) / 2)
+    assert measure.metric_error(list(epochs), layout[0], 2) == pytest.approx(0.0, abs=1e-15)  # 0.5 and 0.5
+    assert measure.metric_error(list(epochs[:1]), layout[0], 4) is None
