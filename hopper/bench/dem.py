@@ -343,13 +343,13 @@ def format_seeds(d: dict, markdown: bool) -> str:
     def cell(r: dict) -> str:
         if r[key] is None:
             return f"n/a ({r.get('status', '')})"
-        return f"{r[key]:#.3g} ± {r[key + '_error']:#.2g}"
+        return f"{r[key]:.4g} ± {r[key + '_error']:.2g}"
 
     rows = [[str(r["seed"])] + [cell(r[s]) for s in sides] for r in d["seeds"]]
-    means = ["mean ± s.e."] + [f"{d['hopper_mean']:#.4g} ± {d['hopper_standard_error']:#.2g}",
-                               f"{d['lammps_mean']:#.4g} ± {d['lammps_standard_error']:#.2g}"]
+    means = ["mean ± s.e."] + [f"{d['hopper_mean']:.4g} ± {d['hopper_standard_error']:.2g}",
+                               f"{d['lammps_mean']:.4g} ± {d['lammps_standard_error']:.2g}"]
     if "lammps_classic_mean" in d:
-        means.append(f"{d['lammps_classic_mean']:#.4g} ± {d['lammps_classic_standard_error']:#.2g}")
+        means.append(f"{d['lammps_classic_mean']:.4g} ± {d['lammps_classic_standard_error']:.2g}")
     verdict = (f"difference {d['hopper_mean'] - d['lammps_mean']:+.3g} = {d['combined_errors_apart']:.2f} combined "
                f"standard errors ({d['combined_error']:.2g})")
     header = ["seed"] + [names[s] for s in sides]
