@@ -365,12 +365,14 @@ def format_seeds(d: dict, markdown: bool) -> str:
 
 #: `hopper bench dem --repose`: the rolling-resistance coefficients and pile sizes of the table
 REPOSE_ROLLING = (0.0, 0.05, 0.1, 0.2, 0.4)
-REPOSE_PILES = ((3, 5000, 8.0), (2, 800, 12.0))  # (dimension, particles, funnel outlet in diameters)
+#: (dimension, particles, funnel outlet in diameters): 800 discs, about 20 s a pile on one core (a 5000-sphere pile,
+#: (3, 5000, 8.0), takes about 4 minutes: run_repose(piles=...) for spheres)
+REPOSE_PILES = ((2, 800, 12.0),)
 
 
 def run_repose(seeds: int = 3, rolling: tuple[float, ...] = REPOSE_ROLLING, piles=REPOSE_PILES,
                progress: Callable[[str], None] | None = None) -> dict:
-    """The angle of repose of poured piles (hopper.dem.repose) against μ_r, μ = 0.5, for spheres and discs: the
+    """The angle of repose of poured piles (hopper.dem.repose) against μ_r, μ = 0.5 (discs by default): the
     mean over `seeds` fills with its standard error (seed to seed)."""
     from hopper.dem.repose import angle_of_repose, pile_scene
 

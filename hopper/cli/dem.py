@@ -224,7 +224,7 @@ def dem_run(ctx: click.Context, scene_file: str, as_json: bool, dump_dir: str | 
               help="instead of the throughput: peak memory of whole runs at 8,000 and 64,000 spheres on both sides "
                    "and the bytes per particle")
 @click.option("--repose", is_flag=True,
-              help="instead of the throughput: the angle of repose of poured piles against μ_r (spheres and discs, "
+              help="instead of the throughput: the angle of repose of poured piles against μ_r (800 discs, "
                    "three fills each)")
 @click.option("--markdown", is_flag=True, help="print the README's table (with --seeds, --memory, --repose)")
 @options.repeats(1)

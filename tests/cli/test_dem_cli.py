@@ -622,3 +622,18 @@ def test_bench_seeds_agreement_and_markdown(monkeypatch, user_error):
     user_error(run("bench", "dem", "--markdown"), "--markdown goes with")
     user_error(run("bench", "dem", "--scene", "x.toml"), "--scene goes with --seeds")
     user_error(run("bench", "dem", "--seeds", "1"), "--seeds")
+
+
+def test_bench_repose_table(monkeypatch):
+    """`--repose --markdown`: one row per μ_r, the mean angle over three fills with its standard error (seed to
+    seed), labelled DEM. The piles are replaced by fixed angles (the benchmark itself is not a test)."""
+    import hopper.dem.repose as repose
+    angles = {1: 20.0, 2: 22.0, 3: 24.0}
+    monkeypatch.setattr(repose, "angle_of_repose", lambda d: {"angle": angles[d["scene"]["seed"]]
+                                                              + 10 * d["contact"]["rolling_friction"],
+                                                              "wall_time": 1.0})
+    r = run("bench", "dem", "--repose", "--markdown")
+    assert r.exit_code == 0, r.output
+    lines = r.stdout.splitlines()
+    assert lines[0] == "| μ_r | 800 discs |" and "| 0 | 22.0° ± 1.2 |" in lines and "| 0.4 | 26.0° ± 1.2 |" in lines
+    assert "DEM" in r.stdout
