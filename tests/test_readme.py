@@ -65,14 +65,14 @@ def test_quoted_outputs_are_what_the_commands_print(kind, command, body, tmp_pat
                          ids=[b[1] for b in BLOCKS if b[0] == "measured"])
 def test_measured_tables_name_a_command_that_exists(kind, command, body):
     """The command's subcommands resolve and every option it names is in its --help; the table says where and
-    when it was measured (the last line the commands print: machine, date)."""
+    when it was measured (the machine line the commands print, ending in Python's version and the date)."""
     words = shlex.split(command)[1:]
     path = [w for w in words if not w.startswith("-")][:2]
     result = CliRunner().invoke(main, path + ["--help"])
     assert result.exit_code == 0, (command, result.output)
     for option in (w for w in words if w.startswith("--")):
         assert option in result.output, (command, option)
-    assert re.search(r"\d{4}-\d{2}-\d{2}\.?$", body.strip()), command
+    assert re.search(r"Python [\d.]+, \d{4}-\d{2}-\d{2}", body), command
 
 
 def test_timing_tables_carry_their_machine_and_date():

@@ -24,6 +24,7 @@ rolling resistance (hopper.dem.repose).
 """
 from __future__ import annotations
 
+import copy
 import math
 import os
 import statistics
@@ -211,10 +212,23 @@ def _rate_only(side: dict) -> dict:
     return {k: side[k] for k in ("particle_discharge_rate", "particle_discharge_rate_error")}
 
 
-def run_scene_seeds(path: str, seeds: int = 5, ranks: int = 1, progress: Callable[[str], None] | None = None) -> dict:
+def with_lammps_conventions(data: dict) -> dict:
+    """A scene dict run by hopper with LAMMPS's conventions: hopper.dem.contact.LAMMPS_CONVENTIONS in [contact]
+    ([wall_contact] takes the keys it does not set from there) and run.dashpot_velocity = "half_step"
+    (docs/reference.md §10.4). The LAMMPS deck of the scene is the same either way."""
+    from hopper.dem.contact import LAMMPS_CONVENTIONS
+
+    out = copy.deepcopy(data)
+    out.setdefault("contact", {}).update(LAMMPS_CONVENTIONS)
+    out.setdefault("run", {})["dashpot_velocity"] = "half_step"
+    return out
+
+
+def run_scene_seeds(path: str, seeds: int = 5, ranks: int = 1, progress: Callable[[str], None] | None = None,
+                    lammps_conventions: bool = False) -> dict:
     """A scene file on both engines (hopper; LAMMPS through `--engine lammps` on `ranks` ranks, from hopper's fill
     written as its data file) over scene seeds 1..`seeds`: each engine's mass flow rate and its error, and their
-    agreement over the seeds."""
+    agreement over the seeds. `lammps_conventions`: hopper runs with_lammps_conventions(scene)."""
     import tempfile
 
     from hopper.dem.lammps_engine import run_scene
@@ -227,7 +241,7 @@ def run_scene_seeds(path: str, seeds: int = 5, ranks: int = 1, progress: Callabl
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for seed in range(1, seeds + 1):
-            data = base.to_dict()
+            data = with_lammps_conventions(base.to_dict()) if lammps_conventions else base.to_dict()
             data.setdefault("scene", {})["seed"] = seed
             sc = scene_from_dict(data)
             say(f"[seed {seed}/{seeds}] {path}: hopper ...")
@@ -241,7 +255,8 @@ def run_scene_seeds(path: str, seeds: int = 5, ranks: int = 1, progress: Callabl
                 and r["lammps"]["mass_flow_rate"] is not None]
     if len(measured) < 2:
         raise DemRunFailed(f"{path}: fewer than two seeds measured a discharge rate on both engines")
-    return {"scene_file": path, "particles": base.count, "dimension": base.dim, "ranks": ranks, "seeds": rows,
+    return {"scene_file": path, "particles": base.count, "dimension": base.dim, "ranks": ranks,
+            "lammps_conventions": lammps_conventions, "seeds": rows,
             **agreement([r["hopper"]["mass_flow_rate"] for r in measured],
                         [r["lammps"]["mass_flow_rate"] for r in measured]), **machine()}
 

@@ -220,6 +220,10 @@ def dem_run(ctx: click.Context, scene_file: str, as_json: bool, dump_dir: str | 
               help="with --seeds: this DEM scene (TOML) instead of the yardstick, LAMMPS through --engine lammps")
 @click.option("--np", "ranks", type=click.IntRange(min=1), default=1, show_default=True,
               help="with --scene: MPI ranks for LAMMPS [-]")
+@click.option("--lammps-conventions", is_flag=True,
+              help="with --scene: hopper runs the scene with LAMMPS's conventions (hopper.dem.contact."
+                   "LAMMPS_CONVENTIONS in [contact], run.dashpot_velocity = \"half_step\"), the choices where the "
+                   "engines differ (docs/reference.md §10.4)")
 @click.option("--memory", is_flag=True,
               help="instead of the throughput: peak memory of whole runs at 8,000 and 64,000 spheres on both sides "
                    "and the bytes per particle")
@@ -230,7 +234,7 @@ def dem_run(ctx: click.Context, scene_file: str, as_json: bool, dump_dir: str | 
 @options.repeats(1)
 def bench_dem(as_json: bool, particles: int, settle_steps: int, discharge_steps: int | None, outlet_radius: float,
               rolling_friction: float, seeds: int | None, classic_walls: bool, scene_file: str | None, ranks: int,
-              memory: bool, repose: bool, markdown: bool, repeats: int) -> None:
+              lammps_conventions: bool, memory: bool, repose: bool, markdown: bool, repeats: int) -> None:
     """hopper against LAMMPS on the yardstick deck shipped as hopper/dem/cone-hopper.lmp (same scene, same steps),
     one after the other: throughput; or (--seeds) the discharge rates over fill seeds; or (--memory) the memory
     per particle; or (--repose) hopper's angle of repose against rolling resistance.
@@ -247,6 +251,8 @@ def bench_dem(as_json: bool, particles: int, settle_steps: int, discharge_steps:
         raise InvalidInput("--scene goes with --seeds (a scene's rates on both engines over fill seeds)")
     if (classic_walls and (seeds is None or scene_file is not None)) or (ranks > 1 and scene_file is None):
         raise InvalidInput("--classic-walls goes with --seeds on the yardstick, --np with --scene")
+    if lammps_conventions and scene_file is None:
+        raise InvalidInput("--lammps-conventions goes with --scene")
     if markdown and not modes:
         raise InvalidInput("--markdown goes with --seeds, --memory or --repose")
     plane, units = False, None
@@ -257,7 +263,8 @@ def bench_dem(as_json: bool, particles: int, settle_steps: int, discharge_steps:
         data = bench_module.run_repose(progress=say)
         text = bench_module.format_repose(data, markdown)
     elif scene_file is not None:
-        data = bench_module.run_scene_seeds(scene_file, seeds, ranks, progress=say)
+        data = bench_module.run_scene_seeds(scene_file, seeds, ranks, progress=say,
+                                            lammps_conventions=lammps_conventions)
         plane = data["dimension"] == 2
         units = {k: "kg/(s·m)" if plane else "kg/s" for k in bench_module.RATE_KEYS}
         text = bench_module.format_seeds(data, markdown)

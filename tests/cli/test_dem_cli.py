@@ -622,6 +622,23 @@ def test_bench_seeds_agreement_and_markdown(monkeypatch, user_error):
     user_error(run("bench", "dem", "--markdown"), "--markdown goes with")
     user_error(run("bench", "dem", "--scene", "x.toml"), "--scene goes with --seeds")
     user_error(run("bench", "dem", "--seeds", "1"), "--seeds")
+    user_error(run("bench", "dem", "--seeds", "3", "--lammps-conventions"), "--lammps-conventions goes with --scene")
+
+
+def test_lammps_conventions_reach_pairs_walls_and_the_integrator():
+    """`--lammps-conventions`: every key of LAMMPS_CONVENTIONS on the pair law and on the wall law (which takes
+    what [wall_contact] does not set from [contact]), the half-step dashpot velocity, the scene otherwise unchanged."""
+    from hopper.bench.dem import with_lammps_conventions
+    from hopper.dem.contact import LAMMPS_CONVENTIONS
+    from hopper.dem.scene import scene_from_dict
+    from hopper.scene import load_dem_scene
+    base = load_dem_scene(os.path.join(EXAMPLES, "dem-cone.toml"))
+    sc = scene_from_dict(with_lammps_conventions(base.to_dict()))
+    for law in (sc.particle_law, sc.wall_law):
+        assert all(getattr(law, k) == v for k, v in LAMMPS_CONVENTIONS.items())
+    assert sc.run["dashpot_velocity"] == "half_step" and base.run["dashpot_velocity"] != "half_step"
+    assert (sc.wall_law.friction, sc.particle_law.stiffness, sc.count) == (
+        base.wall_law.friction, base.particle_law.stiffness, base.count)
 
 
 def test_bench_repose_table(monkeypatch):
