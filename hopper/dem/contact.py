@@ -203,6 +203,32 @@ def angular_frequencies(law: ContactLaw, m_eff: float, inertia_factor: float, st
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")
+def follow_normal(sx, sy, sz, nx, ny, nz, rotate, k, cap):
+    """A contact's displacement history (tangential s or rolling ξ_r) carried to the tangent plane of the new normal
+    n: projected onto it (as LAMMPS gran/hooke/history does; keeping the old length instead can turn a history that
+    has come to lie along n into a spurious spring), or with `rotate` projected and scaled back to its old length
+    when its normal part matters, k |s·n| > FRAME_EPS × cap (k the spring, cap the Coulomb limit), and left as it is
+    otherwise (LAMMPS granular). Returns the new (sx, sy, sz)."""
+    sn = sx * nx + sy * ny + sz * nz
+    if rotate != 0.0:
+        if abs(sn) * k > FRAME_EPS * cap:
+            mag = math.sqrt(sx * sx + sy * sy + sz * sz)
+            sx -= sn * nx
+            sy -= sn * ny
+            sz -= sn * nz
+            pm = math.sqrt(sx * sx + sy * sy + sz * sz)
+            scale = mag / pm if pm > 0.0 else 0.0
+            sx *= scale
+            sy *= scale
+            sz *= scale
+    else:
+        sx -= sn * nx
+        sy -= sn * ny
+        sz -= sn * nz
+    return sx, sy, sz
+
+
+@nb.njit(cache=True, fastmath=True, inline="always")
 def pair_force(kn, kt, an, bn, at, bt, mu, hertz, onset, fabs, rotate, meff, reff, delta, nx, ny, nz, vrx, vry, vrz,
                sx, sy, sz, new, dt):
     """Force on particle i from one contact, and the updated tangential history.
@@ -240,26 +266,8 @@ def pair_force(kn, kt, an, bn, at, bt, mu, hertz, onset, fabs, rotate, meff, ref
     vty = vry - vn * ny
     vtz = vrz - vn * nz
     fmax = mu * (abs(fn) if fabs != 0.0 else max(fn, 0.0))
-    # history: projected onto the tangent plane (as LAMMPS gran/hooke/history does; keeping its old length instead
-    # can turn a history that has come to lie along n into a spurious tangential spring), then this step's slip
-    # added; with `rotate`, projected and scaled back to its old length when its normal part matters, and left as it
-    # is otherwise (LAMMPS granular)
-    sn = sx * nx + sy * ny + sz * nz
-    if rotate != 0.0:
-        if abs(sn) * kt > FRAME_EPS * fmax:
-            mag = math.sqrt(sx * sx + sy * sy + sz * sz)
-            sx -= sn * nx
-            sy -= sn * ny
-            sz -= sn * nz
-            pm = math.sqrt(sx * sx + sy * sy + sz * sz)
-            scale = mag / pm if pm > 0.0 else 0.0
-            sx *= scale
-            sy *= scale
-            sz *= scale
-    else:
-        sx -= sn * nx
-        sy -= sn * ny
-        sz -= sn * nz
+    # history: carried to the new tangent plane (follow_normal), then this step's slip added
+    sx, sy, sz = follow_normal(sx, sy, sz, nx, ny, nz, rotate, kt, fmax)
     sx += vtx * dt
     sy += vty * dt
     sz += vtz * dt
@@ -307,21 +315,7 @@ def rolling_torque(kr, ar, br, mur, hertz, fabs, rotate, meff, reff, delta, fn, 
     vx = reff * (wy * nz - wz * ny)
     vy = reff * (wz * nx - wx * nz)
     vz = reff * (wx * ny - wy * nx)
-    rn = rx * nx + ry * ny + rz * nz
-    if rotate == 0.0:
-        rx -= rn * nx
-        ry -= rn * ny
-        rz -= rn * nz
-    elif abs(rn) * kr > FRAME_EPS * frcrit:  # rotate into the tangent plane, keeping the length
-        mag = math.sqrt(rx * rx + ry * ry + rz * rz)
-        rx -= rn * nx
-        ry -= rn * ny
-        rz -= rn * nz
-        pm = math.sqrt(rx * rx + ry * ry + rz * rz)
-        scale = mag / pm if pm > 0.0 else 0.0
-        rx *= scale
-        ry *= scale
-        rz *= scale
+    rx, ry, rz = follow_normal(rx, ry, rz, nx, ny, nz, rotate, kr, frcrit)
     rx += vx * dt
     ry += vy * dt
     rz += vz * dt
