@@ -6,9 +6,8 @@ found in the 3×3×3 (3×3 in 2D) block of cells around i. This is O(N) per buil
 particle has moved more than skin/2 since the build, which the integrator checks every step.
 
 Positions outside the grid are clamped into the edge cells: clamping never increases the index distance of two
-particles, so no neighbour is missed. The tangential-displacement history of a pair (i < j) lives in row i of the
-list and is carried from the old list to the new one at every build (with the rolling displacement). Partners are
-int32 indices.
+particles, so no neighbour is missed. A touching pair's history row is carried from the old list to the new one at
+every build (hopper.dem.history.carry_rows). Partners are int32 indices.
 """
 from __future__ import annotations
 
@@ -18,16 +17,10 @@ import numba as nb
 import numpy as np
 
 
-#: per-contact history: tangential displacement (3), rolling displacement (3) and a flag "in contact at the last
-#: step" (slots hopper.dem.contact.H_TANGENTIAL, H_ROLLING, H_TOUCH); without rolling resistance the rolling slots
-#: are left out (HIST_SLIDING: tangential 0-2, touching 3). The touching flag is always the last slot.
+#: the shear cell's dense per-pair history: tangential displacement (3), rolling displacement (3) and a flag "in
+#: contact at the last step" (slots hopper.dem.contact.H_TANGENTIAL, H_ROLLING, H_TOUCH). The hopper kernels keep
+#: rows for touching contacts only (hopper.dem.history).
 HIST = 7
-HIST_SLIDING = 4
-
-
-def history_width(rolling: bool) -> int:
-    """Slots per contact history row: HIST with rolling resistance, else HIST_SLIDING."""
-    return HIST if rolling else HIST_SLIDING
 
 
 def grid(lo: np.ndarray, hi: np.ndarray, cell: float, dim: int) -> np.ndarray:
@@ -135,30 +128,6 @@ def build_neighbours(g, x, rad, active, skin):
     nb_j = np.empty(nb_start[n], np.int32)  # particle indices (< 2^31): half the memory of int64
     _scan(g, x, rad, active, skin, start, order, nb_start, nb_j, True)
     return nb_start, nb_j, start, order
-
-
-@nb.njit(cache=True)
-def carry_history(old_start, old_j, old_hist, new_start, new_j, fresh):
-    """History for the new list: copied from the same pair in the old list, zero for new pairs and for pairs with
-    a particle that was (re)inserted since the old list was built (fresh[i] = 1)."""
-    n = new_start.shape[0] - 1
-    width = old_hist.shape[1]
-    hist = np.zeros((new_j.shape[0], width))
-    for i in range(n):
-        if fresh[i]:
-            continue
-        o0 = old_start[i]
-        o1 = old_start[i + 1]
-        for k in range(new_start[i], new_start[i + 1]):
-            j = new_j[k]
-            if fresh[j]:
-                continue
-            for q in range(o0, o1):
-                if old_j[q] == j:
-                    for c in range(width):
-                        hist[k, c] = old_hist[q, c]
-                    break
-    return hist
 
 
 def brute_force_pairs(x: np.ndarray, rad: np.ndarray, skin: float) -> set[tuple[int, int]]:

@@ -64,8 +64,8 @@ TANGENTIAL_HISTORIES = ("projected", "rotated")
 #: LAMMPS's conventions, where they differ from hopper's defaults (docs/reference.md §10.4)
 LAMMPS_CONVENTIONS = {"friction_limit": "absolute", "dashpot_onset": "plain", "torque_arm": "contact_point",
                       "tangential_history": "rotated"}
-#: per-contact history slots (cells.HIST = 7): tangential displacement, rolling displacement, "touching" flag (the
-#: last slot; rows without rolling resistance have cells.HIST_SLIDING = 4 slots, the flag in slot 3)
+#: per-contact history slots of the shear cell's rows (cells.HIST = 7): tangential displacement, rolling
+#: displacement, "touching" flag (the hopper kernels' pool rows, hopper.dem.history, have the first three or six)
 H_TANGENTIAL, H_ROLLING, H_TOUCH = 0, 3, 6
 #: a history is rotated into the tangent plane only when its normal part matters (LAMMPS granular: EPSILON)
 FRAME_EPS = 1.0e-10
@@ -350,8 +350,7 @@ def contact_force(law, meff, reff, delta, nx, ny, nz, vrx, vry, vrz, wx, wy, wz,
     meff, reff: reduced mass and radius (a wall: the particle's); delta the overlap (> 0); n the unit normal from
     the partner to i; vr the contact-point velocity of i relative to the partner, v_i − v_j + n × (R_i ω_i +
     R_j ω_j); w = ω_i − ω_j; hist[k] the contact's history row (cells.HIST = 7 slots: tangential 0-2, rolling 3-5,
-    touching 6; or, for a law without rolling resistance, cells.HIST_SLIDING = 4: touching 3), read and updated in
-    place. Returns (fx, fy, fz, ftx, fty, ftz, tx, ty, tz): the force on i, its
+    touching 6), read and updated in place. Returns (fx, fy, fz, ftx, fty, ftz, tx, ty, tz): the force on i, its
     tangential part (its torque on i is −a_i n × F_t, on j −a_j n × F_t, with the lever a = R, or R − δ/2 for a
     pair with torque_arm "contact_point") and the rolling torque on i (−t on j).
     """

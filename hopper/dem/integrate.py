@@ -15,9 +15,10 @@ import math
 import numba as nb
 import numpy as np
 
-from hopper.dem.cells import _cell_index, bin_particles, build_neighbours, carry_history
+from hopper.dem.cells import _cell_index, bin_particles, build_neighbours
 from hopper.dem.contact import (AN, AR, ARM, AT, BN, BR, BT, FABS, HERTZ, KN, KR, KT, MU, MUR, ONSET, ROTATE,
                                 pair_force, rolling_torque)
+from hopper.dem.history import NO_ROW, carry_rows, grow, release, release_all
 from hopper.dem.walls import wall_distance, wall_reff
 
 # sim (float64): run constants
@@ -25,9 +26,9 @@ DT, GX, GY, GZ, SKIN, OUTLET, REMOVE, AXIS, REINSERT, INSERT_EVERY, VIX, VIY, VI
 SIM_SIZE = 14
 # ins (float64): insertion region [radius, bottom, top, 0, 0, 0]: |x| < radius (2D) or a disc (3D) at heights
 # bottom..top, centred on the axis
-# cnt (int64): counters
-STEP, BUILDS, PENDING, LAST_INSERT, PSTEPS, FORCE_BUILD, NACTIVE = range(7)
-CNT_SIZE = 7
+# cnt (int64): counters; PAIR_FREE, WALL_FREE: the free rows of the pair and wall history pools (hopper.dem.history)
+STEP, BUILDS, PENDING, LAST_INSERT, PSTEPS, FORCE_BUILD, NACTIVE, PAIR_FREE, WALL_FREE = range(9)
+CNT_SIZE = 9
 # tally (float64): outlet crossings (net downward) and removals
 CROSSED_MASS, CROSSED_COUNT, REMOVED_MASS, REMOVED_COUNT = range(4)
 TALLY_SIZE = 4
@@ -97,7 +98,7 @@ def _free(g, x, rad, active, walls, start, order, px, py, pz, r, placed, nplaced
 
 
 @nb.njit(cache=True, fastmath=True)
-def _reinsert(g, x, v, w, rad, active, fresh, wh, walls, sim, ins, cnt, rng):
+def _reinsert(g, x, v, w, rad, active, fresh, wslot, wph, wfree, walls, sim, ins, cnt, rng):
     """Put waiting (removed) particles back at random free places in the insertion box. Returns how many."""
     start, order = bin_particles(g, x, active)
     n = x.shape[0]
@@ -128,7 +129,7 @@ def _reinsert(g, x, v, w, rad, active, fresh, wh, walls, sim, ins, cnt, rng):
                 w[i, 0] = 0.0
                 w[i, 1] = 0.0
                 w[i, 2] = 0.0
-                wh[i, :, :] = 0.0
+                cnt[WALL_FREE] = release_all(wslot[i], wph, wfree, cnt[WALL_FREE])
                 fresh[i] = 1
                 active[i] = 1
                 placed[nplaced] = i
@@ -141,26 +142,31 @@ def _reinsert(g, x, v, w, rad, active, fresh, wh, walls, sim, ins, cnt, rng):
 
 
 @nb.njit(cache=True)
-def rebuild(g, x, v, w, x0, rad, active, fresh, nb_start, nb_j, nb_hist, wmask, wh, walls, sim, ins, cnt, rng):
-    """(Re-insert if asked, then) rebuild the neighbour list and carry the contact history over."""
+def rebuild(g, x, v, w, x0, rad, active, fresh, nb_start, nb_j, nb_slot, ph, pfree, wmask, wslot, wph, wfree, walls,
+            sim, ins, cnt, rng):
+    """(Re-insert if asked, then) rebuild the neighbour list and carry the contacts' history rows over. Returns
+    the new (nb_start, nb_j, nb_slot)."""
     if sim[REINSERT] != 0.0 and cnt[PENDING] > 0:
-        _reinsert(g, x, v, w, rad, active, fresh, wh, walls, sim, ins, cnt, rng)
+        _reinsert(g, x, v, w, rad, active, fresh, wslot, wph, wfree, walls, sim, ins, cnt, rng)
     new_start, new_j, _, _ = build_neighbours(g, x, rad, active, sim[SKIN])
-    new_hist = carry_history(nb_start, nb_j, nb_hist, new_start, new_j, fresh)
+    new_slot, cnt[PAIR_FREE] = carry_rows(nb_start, nb_j, nb_slot, new_start, new_j, fresh, ph, pfree, cnt[PAIR_FREE])
     fresh[:] = 0
     _wall_masks(x, rad, active, walls, sim[SKIN], wmask)
     x0[:, :] = x
     cnt[BUILDS] += 1
     cnt[FORCE_BUILD] = 0
-    return new_start, new_j, new_hist
+    return new_start, new_j, new_slot
 
 
 @nb.njit(cache=True, fastmath=True)
-def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_hist, wmask, wh, walls,
-                   pp, pw, sim):
-    """Gravity, particle–particle and particle–wall contact forces and torques at the current state."""
+def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_slot, ph, pfree, wmask, wslot, wph, wfree,
+                   walls, pp, pw, sim, cnt):
+    """Gravity, particle–particle and particle–wall contact forces and torques at the current state. A contact
+    that closes takes a history row from its pool, one that opens gives it back (hopper.dem.history); returns the
+    pools (ph, pfree, wph, wfree), new arrays if one had to grow. The contact loops stop before a particle whose
+    contacts might find its pool empty; the pool grows and the loop goes on from that particle (so the loops
+    themselves never replace an array, which keeps them as fast as over fixed arrays)."""
     n = x.shape[0]
-    dt = sim[DT]
     gx = sim[GX]
     gy = sim[GY]
     gz = sim[GZ]
@@ -172,17 +178,36 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_hist, w
         tq[i, 0] = 0.0
         tq[i, 1] = 0.0
         tq[i, 2] = 0.0
+    i = _pair_contacts(0, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, cnt)
+    while i < n:
+        ph, pfree, cnt[PAIR_FREE] = grow(ph, pfree, cnt[PAIR_FREE])
+        i = _pair_contacts(i, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, cnt)
+    i = _wall_contacts(0, x, v, w, f, tq, rad, mass, wmask, wslot, wph, wfree, walls, pw, sim, cnt)
+    while i < n:
+        wph, wfree, cnt[WALL_FREE] = grow(wph, wfree, cnt[WALL_FREE])
+        i = _wall_contacts(i, x, v, w, f, tq, rad, mass, wmask, wslot, wph, wfree, walls, pw, sim, cnt)
+    return ph, pfree, wph, wfree
+
+
+@nb.njit(cache=True, fastmath=True)
+def _pair_contacts(first, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, cnt):
+    """The particle–particle contacts of particles first, first + 1, ... (forces and torques added to f, tq).
+    Returns n when done, or the particle before which it stopped because its pool might run out."""
+    n = x.shape[0]
+    dt = sim[DT]
     kn, kt, an, bn, at, bt, mu, hertz = pp[KN], pp[KT], pp[AN], pp[BN], pp[AT], pp[BT], pp[MU], pp[HERTZ]
     kr, ar, br, mur, onset, fabs, rotate = pp[KR], pp[AR], pp[BR], pp[MUR], pp[ONSET], pp[FABS], pp[ROTATE]
-    width = nb_hist.shape[1]  # cells.HIST, or HIST_SLIDING without rolling resistance: the flag is the last slot
-    touch = width - 1
+    nfree = cnt[PAIR_FREE]
     half_overlap = 0.5 * pp[ARM]  # torque_arm "contact_point": lever R − δ/2
     need_reff = mur > 0.0
-    for i in range(n):
+    for i in range(first, n):
         k0 = nb_start[i]
         k1 = nb_start[i + 1]
         if k0 == k1:
             continue
+        if k1 - k0 > nfree:  # each pair of the row might close
+            cnt[PAIR_FREE] = nfree
+            return i
         xi = x[i, 0]
         yi = x[i, 1]
         zi = x[i, 2]
@@ -211,11 +236,17 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_hist, w
             r2 = dx * dx + dy * dy + dz * dz
             rj = rad[j]
             rs = ri + rj
+            row = nb_slot[k]
             if r2 >= rs * rs:
-                if nb_hist[k, touch] != 0.0:
-                    for c in range(width):
-                        nb_hist[k, c] = 0.0
+                if row != NO_ROW:
+                    nfree = release(ph, pfree, nfree, row)
+                    nb_slot[k] = NO_ROW
                 continue
+            new = row == NO_ROW
+            if new:
+                nfree -= 1
+                row = pfree[nfree]
+                nb_slot[k] = row
             r = math.sqrt(r2)
             rinv = 1.0 / r
             nx = dx * rinv
@@ -238,11 +269,10 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_hist, w
             vrz = vzi - v[j, 2] + (nx * sy - ny * sx)
             fx, fy, fz, ftx, fty, ftz, h0, h1, h2, fn = pair_force(
                 kn, kt, an, bn, at, bt, mu, hertz, onset, fabs, rotate, meff, reff, rs - r, nx, ny, nz, vrx, vry, vrz,
-                nb_hist[k, 0], nb_hist[k, 1], nb_hist[k, 2], nb_hist[k, touch] == 0.0, dt)
-            nb_hist[k, 0] = h0
-            nb_hist[k, 1] = h1
-            nb_hist[k, 2] = h2
-            nb_hist[k, touch] = 1.0
+                ph[row, 0], ph[row, 1], ph[row, 2], new, dt)
+            ph[row, 0] = h0
+            ph[row, 1] = h1
+            ph[row, 2] = h2
             fxi += fx
             fyi += fy
             fzi += fz
@@ -261,10 +291,10 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_hist, w
             if mur > 0.0:  # rolling resistance: its torque joins the tangential one (one update of tq[j])
                 rtx, rty, rtz, h0, h1, h2 = rolling_torque(
                     kr, ar, br, mur, hertz, fabs, rotate, meff, reff, rs - r, fn, nx, ny, nz, wi0 - w[j, 0],
-                    wi1 - w[j, 1], wi2 - w[j, 2], nb_hist[k, 3], nb_hist[k, 4], nb_hist[k, 5], dt)
-                nb_hist[k, 3] = h0
-                nb_hist[k, 4] = h1
-                nb_hist[k, 5] = h2
+                    wi1 - w[j, 1], wi2 - w[j, 2], ph[row, 3], ph[row, 4], ph[row, 5], dt)
+                ph[row, 3] = h0
+                ph[row, 4] = h1
+                ph[row, 5] = h2
                 txi += rtx - ai * cx
                 tyi += rty - ai * cy
                 tzi += rtz - ai * cz
@@ -284,25 +314,42 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_hist, w
         tq[i, 0] += txi
         tq[i, 1] += tyi
         tq[i, 2] += tzi
+    cnt[PAIR_FREE] = nfree
+    return n
+
+
+@nb.njit(cache=True, fastmath=True)
+def _wall_contacts(first, x, v, w, f, tq, rad, mass, wmask, wslot, wph, wfree, walls, pw, sim, cnt):
+    """The particle–wall contacts of particles first, first + 1, ... (as _pair_contacts)."""
+    n = x.shape[0]
+    dt = sim[DT]
     kn, kt, an, bn, at, bt, mu, hertz = pw[KN], pw[KT], pw[AN], pw[BN], pw[AT], pw[BT], pw[MU], pw[HERTZ]
     kr, ar, br, mur, onset, fabs, rotate = pw[KR], pw[AR], pw[BR], pw[MUR], pw[ONSET], pw[FABS], pw[ROTATE]
-    width = wh.shape[2]
-    touch = width - 1
+    nfree = cnt[WALL_FREE]
     nw = walls.shape[0]
-    for i in range(n):
+    for i in range(first, n):
         msk = wmask[i]
         if msk == 0:
             continue
+        if nfree < nw:  # each of its walls might touch
+            cnt[WALL_FREE] = nfree
+            return i
         ri = rad[i]
         for q in range(nw):
             if (msk >> q) & 1 == 0:
                 continue
             d, nx, ny, nz = wall_distance(walls[q], x[i, 0], x[i, 1], x[i, 2])
+            row = wslot[i, q]
             if d >= ri:
-                if wh[i, q, touch] != 0.0:
-                    for c in range(width):
-                        wh[i, q, c] = 0.0
+                if row != NO_ROW:
+                    nfree = release(wph, wfree, nfree, row)
+                    wslot[i, q] = NO_ROW
                 continue
+            new = row == NO_ROW
+            if new:
+                nfree -= 1
+                row = wfree[nfree]
+                wslot[i, q] = row
             sx = ri * w[i, 0]
             sy = ri * w[i, 1]
             sz = ri * w[i, 2]
@@ -312,11 +359,10 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_hist, w
             fx, fy, fz, ftx, fty, ftz, h0, h1, h2, fn = pair_force(
                 kn, kt, an, bn, at, bt, mu, hertz, onset, fabs, rotate, mass[i], ri, ri - d, nx, ny, nz, vrx, vry,
                 vrz,
-                wh[i, q, 0], wh[i, q, 1], wh[i, q, 2], wh[i, q, touch] == 0.0, dt)
-            wh[i, q, 0] = h0
-            wh[i, q, 1] = h1
-            wh[i, q, 2] = h2
-            wh[i, q, touch] = 1.0
+                wph[row, 0], wph[row, 1], wph[row, 2], new, dt)
+            wph[row, 0] = h0
+            wph[row, 1] = h1
+            wph[row, 2] = h2
             f[i, 0] += fx
             f[i, 1] += fy
             f[i, 2] += fz
@@ -326,22 +372,25 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_hist, w
             if mur > 0.0:
                 rtx, rty, rtz, h0, h1, h2 = rolling_torque(
                     kr, ar, br, mur, hertz, fabs, rotate, mass[i], wall_reff(walls[q], ri, x[i, 0], x[i, 1], x[i, 2]),
-                    ri - d, fn, nx, ny, nz, w[i, 0], w[i, 1], w[i, 2], wh[i, q, 3], wh[i, q, 4], wh[i, q, 5], dt)
-                wh[i, q, 3] = h0
-                wh[i, q, 4] = h1
-                wh[i, q, 5] = h2
+                    ri - d, fn, nx, ny, nz, w[i, 0], w[i, 1], w[i, 2], wph[row, 3], wph[row, 4], wph[row, 5], dt)
+                wph[row, 3] = h0
+                wph[row, 4] = h1
+                wph[row, 5] = h2
                 tq[i, 0] += rtx
                 tq[i, 1] += rty
                 tq[i, 2] += rtz
+    cnt[WALL_FREE] = nfree
+    return n
 
 
 @nb.njit(cache=True, fastmath=True)
-def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active, fresh, nb_start, nb_j, nb_hist,
-            wmask, wh, walls, pp, pw, sim, g, ins, cnt, tally, rng, nsteps):
+def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active, fresh, nb_start, nb_j, nb_slot,
+            ph, pfree, wmask, wslot, wph, wfree, walls, pp, pw, sim, g, ins, cnt, tally, rng, nsteps):
     """Advance up to `nsteps` velocity-Verlet steps, stopping after the first step that rebuilt the neighbour lists.
-    Returns the (possibly rebuilt) neighbour arrays and the number of steps done. Stopping there lets the caller drop
+    Returns the (possibly rebuilt) neighbour arrays (nb_start, nb_j, nb_slot), the history pools (ph, pfree, wph,
+    wfree: new arrays if one grew) and the number of steps done. Stopping there lets the caller drop
     the lists it passed in before the next rebuild, so that at most two generations of them (the old one and the one
-    being built, which carry_history needs together) are ever alive (System.advance loops until nsteps are done);
+    being built, which carry_rows needs together) are ever alive (System.advance loops until nsteps are done);
     the steps are the same whatever the split.
 
     The dashpots and the tangential history need the velocity at the new time t + dt, which velocity Verlet only
@@ -400,6 +449,7 @@ def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active
                 tally[REMOVED_COUNT] += 1.0
                 active[i] = 0
                 wmask[i] = 0
+                cnt[WALL_FREE] = release_all(wslot[i], wph, wfree, cnt[WALL_FREE])
                 x[i, 0] = PARK * (2.0 + i * 1e-3)
                 x[i, 1] = PARK
                 x[i, 2] = PARK
@@ -422,10 +472,11 @@ def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active
                 maxd2 = d2
         if (maxd2 > half_skin2 or cnt[FORCE_BUILD] != 0
                 or (reinsert and cnt[PENDING] > 0 and cnt[STEP] - cnt[LAST_INSERT] >= insert_every)):
-            nb_start, nb_j, nb_hist = rebuild(g, x, v, w, x0, rad, active, fresh, nb_start, nb_j, nb_hist,
-                                              wmask, wh, walls, sim, ins, cnt, rng)
+            nb_start, nb_j, nb_slot = rebuild(g, x, v, w, x0, rad, active, fresh, nb_start, nb_j, nb_slot, ph, pfree,
+                                              wmask, wslot, wph, wfree, walls, sim, ins, cnt, rng)
             rebuilt = True
-        compute_forces(x, vp, wp, f, tq, rad, mass, active, nb_start, nb_j, nb_hist, wmask, wh, walls, pp, pw, sim)
+        ph, pfree, wph, wfree = compute_forces(x, vp, wp, f, tq, rad, mass, active, nb_start, nb_j, nb_slot, ph, pfree,
+                                               wmask, wslot, wph, wfree, walls, pp, pw, sim, cnt)
         for i in range(n):
             if active[i] != 1:
                 continue
@@ -442,4 +493,4 @@ def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active
         done += 1
         if rebuilt:
             break
-    return nb_start, nb_j, nb_hist, done
+    return nb_start, nb_j, nb_slot, ph, pfree, wph, wfree, done

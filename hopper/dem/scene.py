@@ -50,7 +50,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hopper.dem import measure
-from hopper.dem.cells import history_width
+from hopper.dem.history import POOL_GROWTH, row_width
 from hopper.dem.contact import (DASHPOT_ONSETS, FRICTION_LIMITS, TANGENTIAL_HISTORIES, TORQUE_ARMS, ContactLaw,
                                 angular_frequencies, collision_time_eq13_2)
 from hopper.dem.fill import FILL_BATCH, random_fill
@@ -435,12 +435,13 @@ class Scene:
         r_max = 0.5 * self.d_max
         reach = self.d_max + self.run["skin"]
         partners = min(n, (reach / (0.5 * self.d_min)) ** dim)
-        # 8 (n, 3) and 4 (n,) float arrays, 2 int8 and 2 int64 arrays, wall history, ~300 B of temporaries and
-        # snapshot text; each half-list pair holds an index and a history row, twice during a rebuild
-        pair_width = history_width(self.particle_law.rolling_friction > 0)
-        wall_width = history_width(self.wall_law.rolling_friction > 0)
-        per_particle = (8 * 24 + 4 * 8 + 2 + 2 * 8 + n_walls * wall_width * 8 + 300
-                        + 2 * (4 + pair_width * 8) * 0.5 * partners)
+        # 8 (n, 3) and 4 (n,) float arrays, 2 int8 and 2 int64 arrays, the wall contacts' rows, ~300 B of
+        # temporaries and snapshot text; each half-list pair holds an index and a row number, twice during a
+        # rebuild, and at most every pair and wall contact a history row (POOL_GROWTH more while a pool grows)
+        pair_width = row_width(self.particle_law.rolling_friction > 0)
+        wall_width = row_width(self.wall_law.rolling_friction > 0)
+        per_particle = (8 * 24 + 4 * 8 + 2 + 2 * 8 + n_walls * (4 + (1 + POOL_GROWTH) * (4 + wall_width * 8)) + 300
+                        + (2 * 8 + (1 + POOL_GROWTH) * (4 + pair_width * 8)) * 0.5 * partners)
         fill_batch = FILL_BATCH * 6 * 8
         width = 2.0 * (self.top_radius + 2 * self.d_max)
         height = self.wall_top + 3 * self.d_max - self.run["remove_below"]

@@ -27,6 +27,7 @@ import numpy as np
 from hopper import files
 from hopper.dem import integrate as K
 from hopper.dem import measure
+from hopper.dem.history import pool_is_consistent
 from hopper.dem.measure import CLOGGED, STALLED, WINDOW_NOT_REACHED
 from hopper.dem.scene import Scene
 from hopper.dem.snapshot import write_extxyz
@@ -504,7 +505,8 @@ class Simulation:
 
 
 # ---------------------------------------------------------------------- checkpoint validation
-_VARIABLE = {"sys_nb_j": 0, "sys_nb_hist": 0, "meta_series": 1, "meta_epoch_keys": 0, "meta_epochs": 0}
+_VARIABLE = {"sys_nb_j": 0, "sys_nb_slot": 0, "sys_ph": 0, "sys_pfree": 0, "sys_wph": 0, "sys_wfree": 0,
+             "meta_series": 1, "meta_epoch_keys": 0, "meta_epochs": 0}
 """Arrays whose length along this axis depends on the state (the others have the shapes of a fresh run)."""
 _CONSTANT = ("rad", "mass", "inv_mass", "inv_inertia", "pp", "pw", "sim", "g", "ins")
 """System arrays fixed by the scene: a checkpoint must hold exactly the values a fresh build computes."""
@@ -577,9 +579,12 @@ def _check_system(s: System, template: System, scene: Scene, where: str) -> None
         raise InvalidInput(f"{where}: the counters are inconsistent")
     start, nbj = a["nb_start"], a["nb_j"]
     rows = np.repeat(np.arange(n), np.diff(start)) if start[0] == 0 and np.all(np.diff(start) >= 0) else None
-    if (rows is None or start[-1] != len(nbj) or len(a["nb_hist"]) != len(nbj)
+    if (rows is None or start[-1] != len(nbj) or len(a["nb_slot"]) != len(nbj)
             or np.any(nbj <= rows) or np.any(nbj >= n)):
         raise InvalidInput(f"{where}: the neighbour lists are damaged")
+    if not (pool_is_consistent(a["nb_slot"], a["ph"], a["pfree"], int(cnt[K.PAIR_FREE]))
+            and pool_is_consistent(a["wslot"], a["wph"], a["wfree"], int(cnt[K.WALL_FREE]))):
+        raise InvalidInput(f"{where}: the contact histories are damaged")
     if np.any(a["wmask"] < 0) or np.any(np.right_shift(a["wmask"], len(a["walls"])) != 0):
         raise InvalidInput(f"{where}: the wall masks are damaged")
 

@@ -7,7 +7,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from hopper.dem import integrate as K
-from hopper.dem.cells import grid, history_width
+from hopper.dem.cells import grid
+from hopper.dem.history import NO_ROW, empty_pool, release_all, row_width
 from hopper.dem.contact import ContactLaw
 from hopper.dem.walls import Wall, pack
 from hopper.errors import InvalidInput
@@ -17,8 +18,13 @@ from hopper.files import write_atomically
 INERTIA_FACTOR = {3: 2.0 / 5.0, 2: 1.0 / 2.0}
 
 _ARRAYS = ("x", "v", "w", "vp", "wp", "f", "tq", "x0", "rad", "mass", "inv_mass", "inv_inertia", "active", "fresh",
-           "nb_start", "nb_j", "nb_hist", "wmask", "wh", "walls", "pp", "pw", "sim", "g", "ins", "cnt", "tally",
-           "rng")
+           "nb_start", "nb_j", "nb_slot", "ph", "pfree", "wmask", "wslot", "wph", "wfree", "walls", "pp", "pw", "sim",
+           "g", "ins", "cnt", "tally", "rng")
+#: the arguments of K.rebuild
+_REBUILD = ("g", "x", "v", "w", "x0", "rad", "active", "fresh", "nb_start", "nb_j", "nb_slot", "ph", "pfree", "wmask",
+            "wslot", "wph", "wfree", "walls", "sim", "ins", "cnt", "rng")
+#: the arrays K.advance may replace (new lists at a rebuild, grown history pools), in the order it returns them
+_REPLACED = ("nb_start", "nb_j", "nb_slot", "ph", "pfree", "wph", "wfree")
 
 
 def particle_mass(dim: int, radius: np.ndarray, density: float) -> np.ndarray:
@@ -81,18 +87,22 @@ class System:
         hi = np.asarray(box_hi, float).copy()
         if dim == 2:
             lo[2], hi[2] = -1.0, 1.0
+        packed_walls = pack(walls)
+        ph, pfree = empty_pool(row_width(particle_law.rolling_friction > 0))
+        wph, wfree = empty_pool(row_width(wall_law.rolling_friction > 0))
         cnt = np.zeros(K.CNT_SIZE, np.int64)
         cnt[K.NACTIVE] = n
         cnt[K.FORCE_BUILD] = 1
-        packed_walls = pack(walls)
+        cnt[K.PAIR_FREE] = len(pfree)
+        cnt[K.WALL_FREE] = len(wfree)
         arrays = dict(
             x=x, v=v, w=np.zeros((n, 3)), vp=v.copy(), wp=np.zeros((n, 3)), f=np.zeros((n, 3)), tq=np.zeros((n, 3)),
             x0=x.copy(), rad=rad,
             mass=mass, inv_mass=1.0 / mass, inv_inertia=1.0 / (alpha * mass * rad**2),
             active=np.ones(n, np.int8), fresh=np.zeros(n, np.int8),
-            nb_start=np.zeros(n + 1, np.int64), nb_j=np.zeros(0, np.int32),
-            nb_hist=np.zeros((0, history_width(particle_law.rolling_friction > 0))), wmask=np.zeros(n, np.int64),
-            wh=np.zeros((n, packed_walls.shape[0], history_width(wall_law.rolling_friction > 0))), walls=packed_walls,
+            nb_start=np.zeros(n + 1, np.int64), nb_j=np.zeros(0, np.int32), nb_slot=np.zeros(0, np.int32),
+            ph=ph, pfree=pfree, wmask=np.zeros(n, np.int64),
+            wslot=np.full((n, packed_walls.shape[0]), NO_ROW, np.int32), wph=wph, wfree=wfree, walls=packed_walls,
             pp=np.array(particle_law.packed()), pw=np.array(wall_law.packed()), sim=sim,
             g=grid(lo, hi, 2.0 * float(rad.max()) + skin, dim), ins=ins, cnt=cnt, tally=np.zeros(K.TALLY_SIZE),
             rng=np.array([(seed * 0x9E3779B97F4A7C15 + 1) % 2**64], np.uint64))
@@ -104,11 +114,16 @@ class System:
     def refresh(self) -> None:
         """Rebuild the lists and recompute the forces now (after walls or particles were changed by hand)."""
         a = self.arrays
-        a["nb_start"], a["nb_j"], a["nb_hist"] = K.rebuild(
-            a["g"], a["x"], a["v"], a["w"], a["x0"], a["rad"], a["active"], a["fresh"], a["nb_start"], a["nb_j"],
-            a["nb_hist"], a["wmask"], a["wh"], a["walls"], a["sim"], a["ins"], a["cnt"], a["rng"])
-        K.compute_forces(a["x"], a["v"], a["w"], a["f"], a["tq"], a["rad"], a["mass"], a["active"], a["nb_start"],
-                         a["nb_j"], a["nb_hist"], a["wmask"], a["wh"], a["walls"], a["pp"], a["pw"], a["sim"])
+        a["nb_start"], a["nb_j"], a["nb_slot"] = K.rebuild(*(a[k] for k in _REBUILD))
+        self.compute_forces(a["v"], a["w"], a["f"], a["tq"])
+
+    def compute_forces(self, v: np.ndarray, w: np.ndarray, f: np.ndarray, tq: np.ndarray) -> None:
+        """Forces and torques (into f, tq) at the current positions and lists with velocities v, w, advancing the
+        contact histories by one step (K.compute_forces; a grown history pool replaces the old one)."""
+        a = self.arrays
+        a["ph"], a["pfree"], a["wph"], a["wfree"] = K.compute_forces(
+            a["x"], v, w, f, tq, a["rad"], a["mass"], a["active"], a["nb_start"], a["nb_j"], a["nb_slot"], a["ph"],
+            a["pfree"], a["wmask"], a["wslot"], a["wph"], a["wfree"], a["walls"], a["pp"], a["pw"], a["sim"], a["cnt"])
 
     def advance(self, nsteps: int) -> None:
         """Advance nsteps steps in compiled code, one kernel call per neighbour-list rebuild (K.advance returns after
@@ -116,14 +131,18 @@ class System:
         a = self.arrays
         left = int(nsteps)
         while left > 0:
-            a["nb_start"], a["nb_j"], a["nb_hist"], done = K.advance(*(a[k] for k in _ARRAYS), left)
+            *replaced, done = K.advance(*(a[k] for k in _ARRAYS), left)
+            a.update(zip(_REPLACED, replaced))
             left -= done
 
     def set_wall_enabled(self, index: int, enabled: bool) -> None:
         """Switch a wall on or off (e.g. remove the plug); the lists are rebuilt at the next step."""
-        self.arrays["walls"][index, 1] = 1.0 if enabled else 0.0
-        self.arrays["wh"][:, index, :] = 0.0
-        self.arrays["cnt"][K.FORCE_BUILD] = 1
+        a = self.arrays
+        a["walls"][index, 1] = 1.0 if enabled else 0.0
+        column = a["wslot"][:, index].copy()
+        a["cnt"][K.WALL_FREE] = release_all(column, a["wph"], a["wfree"], a["cnt"][K.WALL_FREE])
+        a["wslot"][:, index] = column
+        a["cnt"][K.FORCE_BUILD] = 1
 
     @property
     def step(self) -> int:

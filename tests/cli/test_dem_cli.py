@@ -307,6 +307,11 @@ def _damaged(name: str, arrays: dict, tmp_path) -> str:
             "plug back in mid-discharge": lambda: a.update(sys_walls=np.where(
                 np.arange(a["sys_walls"].size).reshape(a["sys_walls"].shape) % 8 == 1, 1.0, a["sys_walls"])),
             "active flag 7": lambda: a.update(sys_active=np.full_like(a["sys_active"], 7)),
+            "history row out of range": lambda: a.update(sys_nb_slot=np.where(
+                a["sys_nb_slot"] >= 0, a["sys_nb_slot"] + len(a["sys_ph"]), a["sys_nb_slot"])),
+            "history row shared": lambda: a.update(sys_wslot=np.where(
+                a["sys_wslot"] >= 0, a["sys_wslot"].max(), a["sys_wslot"])),
+            "free history row not zero": lambda: a.update(sys_ph=a["sys_ph"] + 1e-3),
         }[name]
         edit()
         return _save(p, a)
@@ -316,7 +321,7 @@ def _damaged(name: str, arrays: dict, tmp_path) -> str:
 DAMAGE = ["empty file", "truncated", "corrupt bytes", "random bytes", "bare .npy", "object array", "other keys",
           "missing array", "misshapen array", "float32 positions", "int32 counters", "NaN velocity", "another phase",
           "another scene", "neighbour index out of range", "other radii", "plug back in mid-discharge",
-          "active flag 7"]
+          "active flag 7", "history row out of range", "history row shared", "free history row not zero"]
 
 
 @pytest.mark.parametrize("damage", DAMAGE)
@@ -325,6 +330,15 @@ def test_damaged_checkpoints_are_refused_in_one_line(tmp_path, user_error, check
     path = _damaged(damage, arrays, tmp_path)
     line = user_error(run("dem", "run", scene_path, "--checkpoint", path))
     assert "checkpoint" in line
+
+
+@pytest.mark.parametrize("damage", ["history row out of range", "history row shared", "free history row not zero"])
+def test_damaged_contact_histories_are_named(tmp_path, user_error, checkpoint, damage):
+    """The kernels index the history pools without bounds checks: a checkpoint's pools are checked row by row."""
+    scene_path, arrays = checkpoint
+    assert np.count_nonzero(arrays["sys_wslot"] >= 0) >= 2  # the checkpoint holds wall contacts to damage
+    line = user_error(run("dem", "run", scene_path, "--checkpoint", _damaged(damage, arrays, tmp_path)))
+    assert "the contact histories are damaged" in line
 
 
 def test_the_undamaged_checkpoint_resumes(tmp_path, checkpoint):

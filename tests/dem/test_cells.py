@@ -1,8 +1,8 @@
-"""Cell-list neighbour lists equal the O(N²) definition; history survives rebuilds."""
+"""Cell-list neighbour lists equal the O(N²) definition."""
 import numpy as np
 from hypothesis import given, settings, strategies as st
 
-from hopper.dem.cells import HIST, brute_force_pairs, build_neighbours, carry_history, grid
+from hopper.dem.cells import brute_force_pairs, build_neighbours, grid
 
 
 def _pairs(nb_start, nb_j):
@@ -41,15 +41,3 @@ def test_inactive_particles_are_left_out():
     want = {(int(keep[i]), int(keep[j])) for i, j in brute_force_pairs(x[keep], rad[keep], 0.2)}
     assert _pairs(nb_start, nb_j) == want
 
-
-def test_history_is_carried_to_the_same_pair_and_dropped_for_fresh_particles():
-    old_start = np.array([0, 2, 3, 3])
-    old_j = np.array([1, 2, 2])
-    old_hist = np.arange(3 * HIST, dtype=float).reshape(3, HIST)
-    new_start = np.array([0, 1, 2, 2])
-    new_j = np.array([2, 2])  # pair (0, 1) gone, (0, 2) and (1, 2) kept
-    fresh = np.zeros(3, np.int8)
-    h = carry_history(old_start, old_j, old_hist, new_start, new_j, fresh)
-    assert np.array_equal(h, old_hist[[1, 2]])
-    fresh[2] = 1
-    assert not carry_history(old_start, old_j, old_hist, new_start, new_j, fresh).any()

@@ -74,17 +74,19 @@ def settled(d: dict, steps: int):
 
 def hopper_forces(system: System, v: np.ndarray, w: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """hopper's forces and torques at the system's positions with velocities v, w and touching contacts without
-    history, as LAMMPS computes them before its first step (the history is not advanced then: dt → 0 here)."""
+    history, as LAMMPS computes them before its first step (the history is not advanced then: dt → 0 here): every
+    list pair and every particle–wall pair holds a zero history row."""
     from hopper.dem import integrate as K
     a = {k: val.copy() for k, val in system.arrays.items()}
     a["sim"][K.DT] = 1e-300
-    a["nb_hist"][:] = 0.0
-    a["nb_hist"][:, -1] = 1.0
-    a["wh"][:] = 0.0
-    a["wh"][:, :, -1] = 1.0
+    pairs, (n, nw) = len(a["nb_j"]), a["wslot"].shape
+    a["nb_slot"] = np.arange(pairs, dtype=np.int32)
+    a["ph"], a["pfree"] = np.zeros((pairs, a["ph"].shape[1])), np.zeros(pairs, np.int32)
+    a["wslot"] = np.arange(n * nw, dtype=np.int32).reshape(n, nw)
+    a["wph"], a["wfree"] = np.zeros((n * nw, a["wph"].shape[1])), np.zeros(n * nw, np.int32)
+    a["cnt"][K.PAIR_FREE] = a["cnt"][K.WALL_FREE] = 0
     f, t = np.zeros_like(v), np.zeros_like(v)
-    K.compute_forces(a["x"], v, w, f, t, a["rad"], a["mass"], a["active"], a["nb_start"], a["nb_j"], a["nb_hist"],
-                     a["wmask"], a["wh"], a["walls"], a["pp"], a["pw"], a["sim"])
+    System(system.dim, a).compute_forces(v, w, f, t)
     return f, t
 
 
