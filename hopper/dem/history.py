@@ -9,7 +9,8 @@ the partners and values of touching pairs only).
 
 A pool is (hist, free, nfree): hist (capacity, width) float64 rows, zero while free; free (capacity,) int32 whose
 first nfree entries are the free rows (a stack: the last is taken first); nfree lives in a counter slot of the
-caller. A full pool grows by POOL_GROWTH inside the kernel that needs a row (the only time two copies are alive).
+caller. A full pool grows by POOL_GROWTH in integrate.compute_forces, between particles, outside the contact
+loops (the only time two copies are alive).
 
 Row widths: the tangential displacement (3 slots), and with rolling resistance the rolling displacement (3 more).
 """
