@@ -64,12 +64,12 @@ def release(hist, free, nfree, row):
 
 
 @nb.njit(cache=True)
-def carry_rows(old_start, old_j, old_slot, new_start, new_j, fresh, hist, free, nfree):
+def carry_rows(old_start, old_j, old_slot, new_start, new_j, fresh, hist, free):
     """The row of every pair of the new list: the history the same pair had in the old list, none for new pairs and
     for pairs with a particle (re)inserted since the old list was built (fresh[i] = 1); rows of old pairs not
-    carried (a fresh or removed particle's) are released. The rows are then renumbered in the order of the new
-    list (the force loop reads them nearly in sequence) and the free stack is rebuilt to hand out the rest in
-    ascending order. Returns (new_slot, nfree)."""
+    carried (a fresh or removed particle's) are zeroed. The rows are then renumbered in the order of the new list
+    (the force loop reads them nearly in sequence) and the free stack is rebuilt from scratch to hand out the rest
+    in ascending order (so the old stack is not read). Returns (new_slot, nfree)."""
     n = new_start.shape[0] - 1
     new_slot = np.full(new_j.shape[0], NO_ROW, np.int32)
     carried = np.zeros(hist.shape[0], np.int8)
@@ -89,10 +89,12 @@ def carry_rows(old_start, old_j, old_slot, new_start, new_j, fresh, hist, free, 
                         new_slot[k] = row
                         carried[row] = 1
                     break
+    width = hist.shape[1]
     for q in range(old_slot.shape[0]):
         row = old_slot[q]
         if row != NO_ROW and carried[row] == 0:
-            nfree = release(hist, free, nfree, row)
+            for c in range(width):
+                hist[row, c] = 0.0
     return new_slot, _renumber(new_slot, hist, free, carried)
 
 

@@ -149,7 +149,7 @@ def rebuild(g, x, v, w, x0, rad, active, fresh, nb_start, nb_j, nb_slot, ph, pfr
     if sim[REINSERT] != 0.0 and cnt[PENDING] > 0:
         _reinsert(g, x, v, w, rad, active, fresh, wslot, wph, wfree, walls, sim, ins, cnt, rng)
     new_start, new_j, _, _ = build_neighbours(g, x, rad, active, sim[SKIN])
-    new_slot, cnt[PAIR_FREE] = carry_rows(nb_start, nb_j, nb_slot, new_start, new_j, fresh, ph, pfree, cnt[PAIR_FREE])
+    new_slot, cnt[PAIR_FREE] = carry_rows(nb_start, nb_j, nb_slot, new_start, new_j, fresh, ph, pfree)
     fresh[:] = 0
     _wall_masks(x, rad, active, walls, sim[SKIN], wmask)
     x0[:, :] = x

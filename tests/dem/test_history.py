@@ -33,12 +33,12 @@ def test_rows_are_carried_to_the_same_pair_and_released_for_fresh_and_dropped_pa
     new_start = np.array([0, 1, 2, 2])
     new_j = np.array([2, 2])  # pair (0, 1) gone (its row is given back), (0, 2) and (1, 2) kept
     fresh = np.zeros(3, np.int8)
-    slot, nfree = carry_rows(old_start, old_j, old_slot, new_start, new_j, fresh, hist, free, nfree)
+    slot, nfree = carry_rows(old_start, old_j, old_slot, new_start, new_j, fresh, hist, free)
     # renumbered in list order: the pairs' histories now in rows 0 and 1, the rest zero and free from row 2 up
     assert slot.tolist() == [0, 1] and np.array_equal(hist[[0, 1]], rows[[1, 2]]) and not hist[2:].any()
     assert pool_is_consistent(slot, hist, free, nfree) and free[nfree - 1] == 2
     fresh[2] = 1  # a particle put back since: its pairs start without history
-    slot2, nfree = carry_rows(new_start, new_j, slot, new_start, new_j, fresh, hist, free, nfree)
+    slot2, nfree = carry_rows(new_start, new_j, slot, new_start, new_j, fresh, hist, free)
     assert slot2.tolist() == [NO_ROW, NO_ROW] and not hist.any() and nfree == len(rows)
     assert pool_is_consistent(slot2, hist, free, nfree)
 
@@ -58,7 +58,7 @@ def test_renumbering_puts_the_rows_in_list_order_keeping_each_pairs_history(cap,
     start = np.array([0, pairs])  # one particle, partners 1 ... pairs
     partners = np.arange(1, pairs + 1)
     fresh = np.zeros(pairs + 1, np.int8)
-    new, nfree = carry_rows(start, partners, slot, start, partners, fresh, hist, free, nfree)
+    new, nfree = carry_rows(start, partners, slot, start, partners, fresh, hist, free)
     held = slot != NO_ROW
     assert np.array_equal(new[held], np.arange(used)) and (new[~held] == NO_ROW).all()
     assert np.array_equal(hist[:used], rows[slot[held]]) and not hist[used:].any()
