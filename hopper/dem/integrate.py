@@ -383,6 +383,17 @@ def _wall_contacts(first, x, v, w, f, tq, rad, mass, wmask, wslot, wph, wfree, w
     return n
 
 
+@nb.njit(cache=True, inline="always")
+def _kick(i, v, w, f, tq, a, b):
+    """Half a velocity-Verlet kick of particle i: v += a F, ω += b T with a = dt/(2 m), b = dt/(2 I)."""
+    v[i, 0] += a * f[i, 0]
+    v[i, 1] += a * f[i, 1]
+    v[i, 2] += a * f[i, 2]
+    w[i, 0] += b * tq[i, 0]
+    w[i, 1] += b * tq[i, 1]
+    w[i, 2] += b * tq[i, 2]
+
+
 @nb.njit(cache=True, fastmath=True)
 def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active, fresh, nb_start, nb_j, nb_slot,
             ph, pfree, wmask, wslot, wph, wfree, walls, pp, pw, sim, g, ins, cnt, tally, rng, nsteps):
@@ -416,12 +427,7 @@ def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active
                 continue
             a = inv_mass[i] * hdt
             b = inv_inertia[i] * hdt
-            v[i, 0] += a * f[i, 0]
-            v[i, 1] += a * f[i, 1]
-            v[i, 2] += a * f[i, 2]
-            w[i, 0] += b * tq[i, 0]
-            w[i, 1] += b * tq[i, 1]
-            w[i, 2] += b * tq[i, 2]
+            _kick(i, v, w, f, tq, a, b)
             if predict:
                 vp[i, 0] = v[i, 0] + a * f[i, 0]
                 vp[i, 1] = v[i, 1] + a * f[i, 1]
@@ -480,14 +486,7 @@ def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active
         for i in range(n):
             if active[i] != 1:
                 continue
-            a = inv_mass[i] * hdt
-            b = inv_inertia[i] * hdt
-            v[i, 0] += a * f[i, 0]
-            v[i, 1] += a * f[i, 1]
-            v[i, 2] += a * f[i, 2]
-            w[i, 0] += b * tq[i, 0]
-            w[i, 1] += b * tq[i, 1]
-            w[i, 2] += b * tq[i, 2]
+            _kick(i, v, w, f, tq, inv_mass[i] * hdt, inv_inertia[i] * hdt)
         cnt[STEP] += 1
         cnt[PSTEPS] += cnt[NACTIVE]
         done += 1

@@ -34,7 +34,7 @@ from hopper.dem import lammps_deck
 from hopper.dem.cells import build_neighbours
 from hopper.dem.lammps import LammpsMissing, available, lammps_env
 from hopper.dem.scene import Scene, scene_from_dict
-from hopper.dem.system import System
+from hopper.dem.system import KernelState, System
 from hopper.errors import HopperError
 
 #: the removed particles are deleted every chunk (fix evaporate); this is its random seed (deletion order only)
@@ -88,7 +88,7 @@ class _Arrays(dict):
             self.pop(key, None)
 
 
-class LammpsSystem:
+class LammpsSystem(KernelState):
     """The interface of hopper.dem.system.System that Simulation uses, on a LAMMPS instance running the scene's
     deck. `template` is the hopper System of the same scene (its constant arrays: radii, masses, walls, grid)."""
 
@@ -172,31 +172,8 @@ class LammpsSystem:
         self.runs.append(("open", 0))
 
     @property
-    def step(self) -> int:
-        return int(self.arrays["cnt"][K.STEP])
-
-    @property
-    def dt(self) -> float:
-        return float(self.arrays["sim"][K.DT])
-
-    @property
     def n_active(self) -> int:
         return self.natoms
-
-    @property
-    def particle_steps(self) -> int:
-        return int(self.arrays["cnt"][K.PSTEPS])
-
-    def in_play(self) -> np.ndarray:
-        return self.arrays["active"] == 1
-
-    def kinetic_energy(self) -> float:
-        """Translational plus rotational kinetic energy with hopper's moments of inertia (as System's)."""
-        a = self.arrays
-        m = self.in_play()
-        inertia = 1.0 / a["inv_inertia"][m]
-        return float(0.5 * np.sum(a["mass"][m] * np.sum(a["v"][m] ** 2, axis=1))
-                     + 0.5 * np.sum(inertia * np.sum(a["w"][m] ** 2, axis=1)))
 
     def deck_record(self) -> str:
         """The runs issued, as deck commands (equal consecutive runs folded into loops)."""

@@ -32,8 +32,40 @@ def particle_mass(dim: int, radius: np.ndarray, density: float) -> np.ndarray:
     return density * (4.0 / 3.0 * np.pi * radius**3 if dim == 3 else np.pi * radius**2)
 
 
+class KernelState:
+    """What hopper.dem.simulate reads of a system from its kernel arrays `self.arrays` (the slots of
+    hopper.dem.integrate): shared by System and the LAMMPS-driven hopper.dem.lammps_engine.LammpsSystem."""
+
+    arrays: dict
+
+    @property
+    def step(self) -> int:
+        return int(self.arrays["cnt"][K.STEP])
+
+    @property
+    def dt(self) -> float:
+        """Time step (s)."""
+        return float(self.arrays["sim"][K.DT])
+
+    @property
+    def particle_steps(self) -> int:
+        return int(self.arrays["cnt"][K.PSTEPS])
+
+    def in_play(self) -> np.ndarray:
+        return self.arrays["active"] == 1
+
+    def kinetic_energy(self) -> float:
+        """Translational plus rotational kinetic energy Σ ½ m v² + ½ I ω² of the particles in play (J, or J/m in
+        2D), with I = α m R² (INERTIA_FACTOR)."""
+        a = self.arrays
+        m = self.in_play()
+        inertia = 1.0 / a["inv_inertia"][m]
+        return float(0.5 * np.sum(a["mass"][m] * np.sum(a["v"][m] ** 2, axis=1))
+                     + 0.5 * np.sum(inertia * np.sum(a["w"][m] ** 2, axis=1)))
+
+
 @dataclass
-class System:
+class System(KernelState):
     """All kernel arrays (see hopper.dem.integrate for the slots) plus the dimension (2 discs, 3 spheres)."""
 
     dim: int
@@ -145,31 +177,8 @@ class System:
         a["cnt"][K.FORCE_BUILD] = 1
 
     @property
-    def step(self) -> int:
-        return int(self.arrays["cnt"][K.STEP])
-
-    @property
-    def dt(self) -> float:
-        return float(self.arrays["sim"][K.DT])
-
-    @property
     def n_active(self) -> int:
         return int(self.arrays["cnt"][K.NACTIVE])
-
-    @property
-    def particle_steps(self) -> int:
-        return int(self.arrays["cnt"][K.PSTEPS])
-
-    def in_play(self) -> np.ndarray:
-        return self.arrays["active"] == 1
-
-    def kinetic_energy(self) -> float:
-        """Translational plus rotational kinetic energy of the particles in play (J, or J/m in 2D)."""
-        a = self.arrays
-        m = self.in_play()
-        inertia = 1.0 / a["inv_inertia"][m]
-        return float(0.5 * np.sum(a["mass"][m] * np.sum(a["v"][m] ** 2, axis=1))
-                     + 0.5 * np.sum(inertia * np.sum(a["w"][m] ** 2, axis=1)))
 
     def state_dict(self, prefix: str = "sys_") -> dict:
         return {prefix + k: v for k, v in self.arrays.items()} | {prefix + "dim": np.array(self.dim)}
