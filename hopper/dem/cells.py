@@ -17,12 +17,6 @@ import numba as nb
 import numpy as np
 
 
-#: the shear cell's dense per-pair history: tangential displacement (3), rolling displacement (3) and a flag "in
-#: contact at the last step" (slots hopper.dem.contact.H_TANGENTIAL, H_ROLLING, H_TOUCH). The hopper kernels keep
-#: rows for touching contacts only (hopper.dem.history).
-HIST = 7
-
-
 def grid(lo: np.ndarray, hi: np.ndarray, cell: float, dim: int) -> np.ndarray:
     """Cell-grid parameters [lo_x, lo_y, lo_z, 1/cell, n_x, n_y, n_z] covering the box lo..hi (n_z = 1 in 2D)."""
     n = np.maximum(1, np.floor((np.asarray(hi, float) - lo) / cell)).astype(int)

@@ -64,9 +64,6 @@ TANGENTIAL_HISTORIES = ("projected", "rotated")
 #: LAMMPS's conventions, where they differ from hopper's defaults (docs/reference.md §10.4)
 LAMMPS_CONVENTIONS = {"friction_limit": "absolute", "dashpot_onset": "plain", "torque_arm": "contact_point",
                       "tangential_history": "rotated"}
-#: per-contact history slots of the shear cell's rows (cells.HIST = 7): tangential displacement, rolling
-#: displacement, "touching" flag (the hopper kernels' pool rows, hopper.dem.history, have the first three or six)
-H_TANGENTIAL, H_ROLLING, H_TOUCH = 0, 3, 6
 #: a history is rotated into the tangent plane only when its normal part matters (LAMMPS granular: EPSILON)
 FRAME_EPS = 1.0e-10
 
@@ -342,26 +339,25 @@ def rolling_torque(kr, ar, br, mur, hertz, fabs, rotate, meff, reff, delta, fn, 
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")
-def contact_force(law, meff, reff, delta, nx, ny, nz, vrx, vry, vrz, wx, wy, wz, hist, k, dt):
+def contact_force(law, meff, reff, delta, nx, ny, nz, vrx, vry, vrz, wx, wy, wz, hist, k, new, dt):
     """The whole contact of one pair (or particle and wall) from a packed law (ContactLaw.packed(), LAW_SIZE
     slots): normal, tangential and rolling. For kernels in other modules; the integrator calls pair_force and
     rolling_torque with the slots unpacked once.
 
     meff, reff: reduced mass and radius (a wall: the particle's); delta the overlap (> 0); n the unit normal from
     the partner to i; vr the contact-point velocity of i relative to the partner, v_i − v_j + n × (R_i ω_i +
-    R_j ω_j); w = ω_i − ω_j; hist[k] the contact's history row (cells.HIST = 7 slots: tangential 0-2, rolling 3-5,
-    touching 6), read and updated in place. Returns (fx, fy, fz, ftx, fty, ftz, tx, ty, tz): the force on i, its
+    R_j ω_j); w = ω_i − ω_j; hist[k] the contact's history row (a pool row of hopper.dem.history: tangential
+    displacement 0-2, rolling 3-5 when the pool has them), read and updated in place; new: the contact has just
+    closed (its row just taken, zero). Returns (fx, fy, fz, ftx, fty, ftz, tx, ty, tz): the force on i, its
     tangential part (its torque on i is −a_i n × F_t, on j −a_j n × F_t, with the lever a = R, or R − δ/2 for a
     pair with torque_arm "contact_point") and the rolling torque on i (−t on j).
     """
     fx, fy, fz, ftx, fty, ftz, s0, s1, s2, fn = pair_force(
         law[KN], law[KT], law[AN], law[BN], law[AT], law[BT], law[MU], law[HERTZ], law[ONSET], law[FABS],
-        law[ROTATE], meff, reff, delta, nx, ny, nz, vrx, vry, vrz, hist[k, 0], hist[k, 1], hist[k, 2],
-        hist[k, hist.shape[1] - 1] == 0.0, dt)
+        law[ROTATE], meff, reff, delta, nx, ny, nz, vrx, vry, vrz, hist[k, 0], hist[k, 1], hist[k, 2], new, dt)
     hist[k, 0] = s0
     hist[k, 1] = s1
     hist[k, 2] = s2
-    hist[k, hist.shape[1] - 1] = 1.0
     tx = 0.0
     ty = 0.0
     tz = 0.0

@@ -32,7 +32,9 @@ f the force on particle i from j, l = x_i − x_j the branch vector (through the
 Displacements are tracked relative to the affine motion of the box (shear and dilation); the list is rebuilt when
 2 max|u_non-affine| + r_cut (γ̇ Δt + Σ |ln s|) reaches the skin, which bounds the relative motion of every pair
 (across the Lees–Edwards boundary too: the shifted image moves with the affine field). Contact histories
-(tangential and rolling, hopper.dem.cells.HIST slots) are carried over from the old list.
+(tangential and rolling) are the history pools of the hopper kernels (hopper.dem.history): a touching contact holds
+a row, carried over to the new list at a rebuild. The pair pool is kept at least as large as the list (and the
+wall pool at a row per particle and plane), so the contact loops never find it empty.
 
 Array slots are the constants below. Units are those of the scene (SI, or any consistent set).
 """
@@ -43,8 +45,8 @@ import math
 import numba as nb
 import numpy as np
 
-from hopper.dem.cells import HIST
-from hopper.dem.contact import ARM, H_TOUCH, contact_force
+from hopper.dem.contact import ARM, MUR, contact_force
+from hopper.dem.history import NO_ROW, carry_rows, empty_pool, grow, release, release_all, row_width
 from hopper.dem.integrate import uniform
 
 # c (float64): the cell's parameters and state
@@ -65,6 +67,8 @@ INST_SIZE = 29
 SAMPLES = 0
 INV_VOLUME = INST_SIZE + 1
 ACC_SIZE = INST_SIZE + 2
+# nfree (int64): the free rows of the pair pool and of the wall pool
+PAIR_FREE, WALL_FREE = 0, 1
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")
@@ -243,38 +247,36 @@ def build_neighbours(x, rad, kind, c):
 
 
 @nb.njit(cache=True)
-def carry(old_start, old_j, old_hist, new_start, new_j):
-    """History rows for the new list: the same pair's row in the old list, zeros for a new pair."""
-    n = new_start.shape[0] - 1
-    width = old_hist.shape[1]
-    hist = np.zeros((new_j.shape[0], width))
-    for i in range(n):
-        for k in range(new_start[i], new_start[i + 1]):
-            j = new_j[k]
-            for q in range(old_start[i], old_start[i + 1]):
-                if old_j[q] == j:
-                    for s in range(width):
-                        hist[k, s] = old_hist[q, s]
-                    break
-    return hist
+def _pool_for_list(ph, pfree, nfree, pairs):
+    """The pair pool grown (hopper.dem.history.grow) until it has a row for every list pair: (ph, pfree, nfree)."""
+    while ph.shape[0] < pairs:
+        ph, pfree, nfree = grow(ph, pfree, nfree)
+    return ph, pfree, nfree
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")
-def _wall_contact(law, i, q, d, ny, x, v, w, f, tq, rad, mass, wh, dt):
+def _wall_contact(law, i, q, d, ny, x, v, w, f, tq, rad, mass, wslot, wph, wfree, nfree, dt):
     """Contact of particle i with a plane y = const whose normal (0, ny, 0) points to the particle (R* = R_i, as
-    hopper.dem.walls.wall_reff for planes); returns the contact flag and the force on i (touching, fx, fy, fz)."""
+    hopper.dem.walls.wall_reff for planes); returns the contact flag and the force on i (touching, fx, fy, fz).
+    The contact's history row is wslot[i, q] of the wall pool (wph, wfree, nfree[WALL_FREE])."""
     ri = rad[i]
+    row = wslot[i, q]
     if d >= ri:
-        if wh[i, q, H_TOUCH] != 0.0:
-            for s in range(HIST):
-                wh[i, q, s] = 0.0
+        if row != NO_ROW:
+            nfree[WALL_FREE] = release(wph, wfree, nfree[WALL_FREE], row)
+            wslot[i, q] = NO_ROW
         return False, 0.0, 0.0, 0.0
+    new = row == NO_ROW
+    if new:
+        nfree[WALL_FREE] -= 1
+        row = wfree[nfree[WALL_FREE]]
+        wslot[i, q] = row
     # contact-point velocity v + R n × ω (hopper/dem/integrate.py)
     vrx = v[i, 0] + ri * (ny * w[i, 2])
     vry = v[i, 1]
     vrz = v[i, 2] - ri * (ny * w[i, 0])
     fx, fy, fz, ftx, fty, ftz, tx, ty, tz = contact_force(law, mass[i], ri, ri - d, 0.0, ny, 0.0, vrx, vry, vrz,
-                                                          w[i, 0], w[i, 1], w[i, 2], wh[i], q, dt)
+                                                          w[i, 0], w[i, 1], w[i, 2], wph, row, new, dt)
     f[i, 0] += fx
     f[i, 1] += fy
     f[i, 2] += fz
@@ -286,9 +288,12 @@ def _wall_contact(law, i, q, d, ny, x, v, w, f, tq, rad, mass, wh, dt):
 
 
 @nb.njit(cache=True, fastmath=True)
-def compute_forces(x, v, w, f, tq, rad, mass, kind, nb_start, nb_j, nb_hist, wh, pp, pw, pl, c, inst):
+def compute_forces(x, v, w, f, tq, rad, mass, kind, nb_start, nb_j, nb_slot, ph, pfree, wslot, wph, wfree, nfree,
+                   pp, pw, pl, c, inst):
     """Contact forces and torques at the current state (velocities v, w as given: the predicted ones), the contact
-    part of the stress, the loads on the top (piston or plate) and on the bottom wall, into inst."""
+    part of the stress, the loads on the top (piston or plate) and on the bottom wall, into inst. A contact that
+    closes takes a row of its pool (the pair pool ph, pfree, nfree[PAIR_FREE] has one for every list pair; the
+    wall pool one for every particle and plane), one that opens gives it back."""
     n = x.shape[0]
     dt = c[DT]
     lx, ly, lz, offset = c[LX], c[LY], c[LZ], c[OFFSET]
@@ -312,11 +317,17 @@ def compute_forces(x, v, w, f, tq, rad, mass, kind, nb_start, nb_j, nb_hist, wh,
             r2 = dx * dx + dy * dy + dz * dz
             rj = rad[j]
             rs = ri + rj
+            row = nb_slot[k]
             if r2 >= rs * rs:
-                if nb_hist[k, H_TOUCH] != 0.0:
-                    for s in range(HIST):
-                        nb_hist[k, s] = 0.0
+                if row != NO_ROW:
+                    nfree[PAIR_FREE] = release(ph, pfree, nfree[PAIR_FREE], row)
+                    nb_slot[k] = NO_ROW
                 continue
+            new = row == NO_ROW
+            if new:
+                nfree[PAIR_FREE] -= 1
+                row = pfree[nfree[PAIR_FREE]]
+                nb_slot[k] = row
             r = math.sqrt(r2)
             nx = dx / r
             ny = dy / r
@@ -337,7 +348,7 @@ def compute_forces(x, v, w, f, tq, rad, mass, kind, nb_start, nb_j, nb_hist, wh,
             vrz = v[i, 2] - v[j, 2] + (nx * sy - ny * sx)
             fx, fy, fz, ftx, fty, ftz, tx, ty, tz = contact_force(
                 pp, meff, ri * rj / rs, rs - r, nx, ny, nz, vrx, vry, vrz, w[i, 0] - w[j, 0], w[i, 1] - w[j, 1],
-                w[i, 2] - w[j, 2], nb_hist, k, dt)
+                w[i, 2] - w[j, 2], ph, row, new, dt)
             f[i, 0] += fx
             f[i, 1] += fy
             f[i, 2] += fz
@@ -371,7 +382,8 @@ def compute_forces(x, v, w, f, tq, rad, mass, kind, nb_start, nb_j, nb_hist, wh,
         for i in range(n):
             if kind[i] != 0:
                 continue
-            touch, fx, fy, fz = _wall_contact(pw, i, 0, x[i, 1], 1.0, x, v, w, f, tq, rad, mass, wh, dt)
+            touch, fx, fy, fz = _wall_contact(pw, i, 0, x[i, 1], 1.0, x, v, w, f, tq, rad, mass, wslot, wph, wfree,
+                                              nfree, dt)
             if touch:
                 wfx += fx
                 wfy += fy
@@ -381,7 +393,8 @@ def compute_forces(x, v, w, f, tq, rad, mass, kind, nb_start, nb_j, nb_hist, wh,
                 nwall += 1.0
                 slip += v[i, 0]
             if c[PISTON] != 0.0:
-                touch, fx, fy, fz = _wall_contact(pl, i, 1, c[LY] - x[i, 1], -1.0, x, v, w, f, tq, rad, mass, wh, dt)
+                touch, fx, fy, fz = _wall_contact(pl, i, 1, c[LY] - x[i, 1], -1.0, x, v, w, f, tq, rad, mass, wslot,
+                                                  wph, wfree, nfree, dt)
                 top_fx -= fx
                 top_fy -= fy
         for i in range(n):
@@ -459,9 +472,10 @@ def _servo_stress(c, inst):
 
 
 @nb.njit(cache=True, fastmath=True)
-def advance(x, v, w, vp, wp, f, tq, u, rad, mass, inv_mass, inv_inertia, kind, nb_start, nb_j, nb_hist, wh,
-            pp, pw, pl, c, inst, acc, nsteps):
-    """Advance nsteps velocity-Verlet steps (as hopper.dem.integrate.advance). Returns the neighbour arrays."""
+def advance(x, v, w, vp, wp, f, tq, u, rad, mass, inv_mass, inv_inertia, kind, nb_start, nb_j, nb_slot, ph, pfree,
+            wslot, wph, wfree, nfree, pp, pw, pl, c, inst, acc, nsteps):
+    """Advance nsteps velocity-Verlet steps (as hopper.dem.integrate.advance). Returns the neighbour arrays and the
+    pair pool (nb_start, nb_j, nb_slot, ph, pfree): new arrays after a rebuild or a growth."""
     n = x.shape[0]
     dt = c[DT]
     hdt = 0.5 * dt
@@ -551,13 +565,16 @@ def advance(x, v, w, vp, wp, f, tq, u, rad, mass, inv_mass, inv_inertia, kind, n
                 x[i, 2] -= lz * math.floor(x[i, 2] / lz)
         if 2.0 * math.sqrt(maxu2) + c[RCUT] * c[SINCE] > c[SKIN]:
             new_start, new_j = build_neighbours(x, rad, kind, c)
-            nb_hist = carry(nb_start, nb_j, nb_hist, new_start, new_j)
+            nb_slot, nfree[PAIR_FREE] = carry_rows(nb_start, nb_j, nb_slot, new_start, new_j, np.zeros(n, np.int8),
+                                                   ph, pfree)
+            ph, pfree, nfree[PAIR_FREE] = _pool_for_list(ph, pfree, nfree[PAIR_FREE], new_j.shape[0])
             nb_start = new_start
             nb_j = new_j
             u[:, :] = 0.0
             c[SINCE] = 0.0
             c[BUILDS] += 1.0
-        compute_forces(x, vp, wp, f, tq, rad, mass, kind, nb_start, nb_j, nb_hist, wh, pp, pw, pl, c, inst)
+        compute_forces(x, vp, wp, f, tq, rad, mass, kind, nb_start, nb_j, nb_slot, ph, pfree, wslot, wph, wfree, nfree,
+                       pp, pw, pl, c, inst)
         for i in range(n):
             if kind[i] != 0:
                 v[i, 0] = pvx
@@ -575,7 +592,7 @@ def advance(x, v, w, vp, wp, f, tq, u, rad, mass, inv_mass, inv_inertia, kind, n
             for q in range(INST_SIZE):
                 acc[1 + q] += inst[q]
             acc[INV_VOLUME] += 1.0 / inst[VOLUME]
-    return nb_start, nb_j, nb_hist
+    return nb_start, nb_j, nb_slot, ph, pfree
 
 
 class ShearCell:
@@ -604,34 +621,45 @@ class ShearCell:
         c[LE] = 1.0 if le else 0.0
         c[RCUT] = 2.0 * float(rad.max()) + skin
         piston_law = dataclasses.replace(particle_law, friction=0.0)
+        width = row_width(particle_law.packed()[MUR] > 0.0 or wall_law.packed()[MUR] > 0.0)
+        wph, wfree = empty_pool(width, 2 * n)
         self.a = dict(
             x=np.ascontiguousarray(positions, float).copy(), v=np.zeros((n, 3)), w=np.zeros((n, 3)),
             vp=np.zeros((n, 3)), wp=np.zeros((n, 3)), f=np.zeros((n, 3)), tq=np.zeros((n, 3)), u=np.zeros((n, 3)),
             rad=rad, mass=mass, inv_mass=1.0 / mass, inv_inertia=1.0 / (INERTIA_FACTOR[dim] * mass * rad**2),
             kind=np.zeros(n, np.int8), nb_start=np.zeros(n + 1, np.int64), nb_j=np.zeros(0, np.int64),
-            nb_hist=np.zeros((0, HIST)), wh=np.zeros((n, 2, HIST)), pp=np.array(particle_law.packed()),
+            nb_slot=np.zeros(0, np.int32), ph=np.zeros((0, width)), pfree=np.zeros(0, np.int32),
+            wslot=np.full((n, 2), NO_ROW, np.int32), wph=wph, wfree=wfree, nfree=np.array([0, 2 * n], np.int64),
+            pp=np.array(particle_law.packed()),
             pw=np.array(wall_law.packed()), pl=np.array(piston_law.packed()), c=c, inst=np.zeros(INST_SIZE),
             acc=np.zeros(ACC_SIZE))
         self.particle_volume = float(np.sum(np.pi * rad**2 if dim == 2 else 4.0 / 3.0 * np.pi * rad**3))
         self.refresh()
 
     _ORDER = ("x", "v", "w", "vp", "wp", "f", "tq", "u", "rad", "mass", "inv_mass", "inv_inertia", "kind",
-              "nb_start", "nb_j", "nb_hist", "wh", "pp", "pw", "pl", "c", "inst", "acc")
+              "nb_start", "nb_j", "nb_slot", "ph", "pfree", "wslot", "wph", "wfree", "nfree", "pp", "pw", "pl", "c",
+              "inst", "acc")
+    _FORCES = ("x", "v", "w", "f", "tq", "rad", "mass", "kind", "nb_start", "nb_j", "nb_slot", "ph", "pfree",
+               "wslot", "wph", "wfree", "nfree", "pp", "pw", "pl", "c", "inst")
 
     def refresh(self) -> None:
-        """Rebuild the neighbour list and recompute the forces now (after a change made by hand)."""
+        """Rebuild the neighbour list, forget the pairs' contact histories (the walls' are kept) and recompute the
+        forces now (after a change made by hand)."""
         a = self.a
         a["nb_start"], a["nb_j"] = build_neighbours(a["x"], a["rad"], a["kind"], a["c"])
-        a["nb_hist"] = np.zeros((a["nb_j"].shape[0], HIST))
+        pairs = a["nb_j"].shape[0]
+        a["nb_slot"] = np.full(pairs, NO_ROW, np.int32)
+        a["ph"], a["pfree"] = empty_pool(a["wph"].shape[1], pairs)
+        a["nfree"][PAIR_FREE] = pairs
         a["u"][:] = 0.0
         a["c"][SINCE] = 0.0
-        compute_forces(a["x"], a["v"], a["w"], a["f"], a["tq"], a["rad"], a["mass"], a["kind"], a["nb_start"],
-                       a["nb_j"], a["nb_hist"], a["wh"], a["pp"], a["pw"], a["pl"], a["c"], a["inst"])
+        compute_forces(*(a[k] for k in self._FORCES))
         _kinetic(a["x"], a["v"], a["mass"], a["kind"], a["c"], a["inst"])
 
     def advance(self, nsteps: int) -> None:
         a = self.a
-        a["nb_start"], a["nb_j"], a["nb_hist"] = advance(*(a[k] for k in self._ORDER), int(nsteps))
+        a["nb_start"], a["nb_j"], a["nb_slot"], a["ph"], a["pfree"] = advance(*(a[k] for k in self._ORDER),
+                                                                             int(nsteps))
 
     # ------------------------------------------------------------------ control
     @property
@@ -673,7 +701,9 @@ class ShearCell:
         a["v"][plate] = 0.0
         a["w"][plate] = 0.0
         a["c"][PISTON] = 0.0
-        a["wh"][:, 1, :] = 0.0
+        top = a["wslot"][:, 1].copy()
+        a["nfree"][WALL_FREE] = release_all(top, a["wph"], a["wfree"], a["nfree"][WALL_FREE])
+        a["wslot"][:, 1] = top
         self.refresh()
         return int(plate.sum())
 

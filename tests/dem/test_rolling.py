@@ -136,16 +136,13 @@ def test_rolling_torque_never_exceeds_its_cap(mu_r, kr, gr, delta, vr, w, hist, 
     lw = ContactLaw(stiffness=K, friction=0.5, restitution=0.3, rolling_friction=mu_r, rolling_stiffness_ratio=kr,
                     rolling_damping_ratio=gr, hertz=hertz)
     law = np.array(lw.packed())
-    h = np.zeros((1, 7))
-    h[0, :6] = hist
-    h[0, 6] = 0.0 if new else 1.0
+    h = np.array([hist])
     meff, reff = 0.5, 0.25
-    out = contact_force(law, meff, reff, delta, *n, *vr, *w, h, 0, 1e-4)
+    out = contact_force(law, meff, reff, delta, *n, *vr, *w, h, 0, new, 1e-4)
     f, ft, tr = np.array(out[:3]), np.array(out[3:6]), np.array(out[6:9])
     fn = float(np.dot(f - ft, n))
     assert abs(float(np.dot(tr, n))) <= 1e-9 * (1 + np.linalg.norm(tr))
     assert np.linalg.norm(tr) <= mu_r * reff * max(fn, 0.0) * (1 + 1e-9) + 1e-12
-    assert h[0, 6] == 1.0
 
 
 def test_angle_of_repose_of_a_poured_pile_rises_with_rolling_resistance():
