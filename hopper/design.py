@@ -21,8 +21,7 @@ import math
 import time
 from dataclasses import dataclass, field
 
-from hopper import defaults
-from hopper.errors import HopperError
+from hopper.errors import HopperError, InvalidInput
 from hopper.scene import DesignScene
 
 AM_GAP = {30.0: 1.2, 40.0: 0.35, 50.0: 0.15, 60.0: 0.07}
@@ -74,6 +73,7 @@ def _timed(name: str, run) -> Step:
 def flow_pattern(scene: DesignScene) -> tuple[str, dict]:
     """Mass or funnel flow, with the margin to the mass-flow limit (deg) and the model that decided it."""
     from hopper.stress.limits import arnold_mclean_half_angle, critical_half_angle
+    from hopper.stress.radial import solve_radial_field
 
     m, h = scene.material, scene.hopper
     if h.flat_bottom:
@@ -99,11 +99,18 @@ def flow_pattern(scene: DesignScene) -> tuple[str, dict]:
         return "radial stress field existence limit (Jenike)", {
             "flow_pattern": "funnel" if "at any half-angle" in str(exc) else "mass", "mass_flow_limit": None,
             "margin": None, "margin_error": None, "reason": str(exc)}
-    error = 0.001 if m.phi >= 28.0 else 0.1
+    pattern = "mass" if h.half_angle <= limit else "funnel"
+    notes = [] if m.phi >= 25.0 else ["below φ = 25° the limit is indicative only (README), no error bar"]
+    if pattern == "mass":
+        zero = solve_radial_field(m.phi, m.wall_angle, h.half_angle, "cone").velocity_zero_angle
+        if zero is not None:
+            notes.append(f"the field's velocity vanishes at θ = {zero:.2f}° inside this hopper: mass flow by "
+                         "Jenike's existence criterion, but the material at the wall may be stagnant "
+                         "(docs/reference.md §2.5)")
     return "radial stress field existence limit (Jenike)", {
-        "flow_pattern": "mass" if h.half_angle <= limit else "funnel", "mass_flow_limit": limit,
-        "margin": limit - h.half_angle, "margin_error": error,
-        "reason": None if m.phi >= 25.0 else "below φ = 25° the limit is indicative only (README)"}
+        "flow_pattern": pattern, "mass_flow_limit": limit, "margin": limit - h.half_angle,
+        "margin_error": (0.001 if m.phi >= 28.0 else 0.1) if m.phi >= 25.0 else None,
+        "reason": "; ".join(notes) or None}
 
 
 def discharge(scene: DesignScene, pattern: str) -> tuple[str, dict]:
@@ -130,7 +137,7 @@ def wall_loads(scene: DesignScene, pattern: str) -> tuple[str, dict]:
     if h.flat_bottom or pattern == "funnel":
         from hopper.stress.janssen import JAKY_SOURCE, JanssenBin, jaky_lateral_ratio
 
-        height = h.bin_height if h.bin_height > 0 else h.bin_width
+        height = h.bin_height
         section = "circular" if h.geometry == "cone" else "plane"
         janssen = JanssenBin(section, h.bin_width, m.bulk_density, jaky_lateral_ratio(m.phi),
                              math.tan(math.radians(m.wall_angle)), JAKY_SOURCE)
@@ -141,7 +148,7 @@ def wall_loads(scene: DesignScene, pattern: str) -> tuple[str, dict]:
     from hopper.stress.walls import wall_loads as loads_of
 
     loads = loads_of(m.phi, m.wall_angle, h.half_angle, h.geometry, h.outlet, h.bin_width,
-                     h.bin_height if h.bin_height > 0 else h.bin_width, m.bulk_density, rows=101)
+                     h.bin_height, m.bulk_density, rows=101)
     profiles = {"radial field": loads.wall_normal_kpa, "slice method": loads.slice_wall_normal_kpa}
     name, values = max(profiles.items(), key=lambda item: float(np.max(item[1])))
     i = int(np.argmax(values))
@@ -162,9 +169,13 @@ def outlet(scene: DesignScene, pattern: str) -> tuple[str, dict]:
                 else FlowFunction(flowability=m.flowability))
     wall = WallFriction(points=m.wall_friction) if m.wall_friction else WallFriction(angle=m.phi_w)
     funnel = pattern == "funnel"
+    bin_ = {}
+    if funnel:  # the rathole design takes the consolidation at the bottom of the bin
+        if h.bin_width is None or h.bin_height is None:
+            raise InvalidInput("the funnel-flow outlet design (ratholes) needs hopper.bin_width and hopper.bin_height")
+        bin_ = {"bin_width": h.bin_width, "bin_height": h.bin_height}
     design = outlet_design(m.phi, wall, min(h.half_angle, 89.99), h.geometry, material, m.bulk_density,
-                           "funnel" if funnel else "mass", h.bin_width or defaults.BIN_WIDTH,
-                           h.bin_height or defaults.BIN_HEIGHT)
+                           "funnel" if funnel else "mass", **bin_)
     return design.to_dict()["method"], {k: v for k, v in design.to_dict().items()
                                         if k not in ("model", "geometry", "phi", "half_angle", "density")}
 
@@ -174,7 +185,7 @@ def funnel_flow(scene: DesignScene, pattern: str) -> tuple[str, dict]:
     from hopper.flow.kinematic import solve_kinematic
 
     m, h = scene.material, scene.hopper
-    height = h.bin_height if h.bin_height > 0 else h.bin_width
+    height = h.bin_height
     flow = solve_kinematic(h.geometry, h.bin_width, h.outlet, height, m.b_coefficient, cells=100, steps=100)
     return flow.model, {"wall_contact_height": flow.wall_contact_height_m,
                         "reference_error_top": flow.diagnostics.reference_error_top, "reason": None}
@@ -246,7 +257,7 @@ def dem_scene_dict(scene: DesignScene) -> dict:
     data = {key: dict(scene.data[key]) for key in ("particles", "contact", "wall_contact", "fill", "run", "measure")
             if key in scene.data}
     data["particles"] = {**data["particles"], "diameter": m.particle_diameter, "density": m.particle_density}
-    hopper = {"half_angle": h.half_angle, "outlet": h.outlet, "bin_height": h.bin_height}
+    hopper = {"half_angle": h.half_angle, "outlet": h.outlet, "bin_height": h.bin_height or 0.0}
     if h.flat_bottom:
         hopper["width"] = h.bin_width
     else:

@@ -82,7 +82,7 @@ def _figures(design) -> list[tuple[str, str, object]]:
         from hopper.stress.walls import wall_loads
 
         loads = wall_loads(m.phi, m.wall_angle, h.half_angle, h.geometry, h.outlet, h.bin_width,
-                           h.bin_height if h.bin_height > 0 else h.bin_width, m.bulk_density, rows=101)
+                           h.bin_height, m.bulk_density, rows=101)
         figures.append(("wall_stress", "Wall normal stress along the hopper and the bin", wall_stress_figure(loads)))
     if not h.flat_bottom:
         try:

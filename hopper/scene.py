@@ -9,6 +9,8 @@ Tables and keys (units in brackets; defaults in parentheses; docs/reference.md f
             b_coefficient [m] (the kinematic model's B, for a funnel-flow bin); name; source
 [hopper]    geometry = "cone" | "wedge" (required); half_angle [deg] (required; 90 for a flat-bottomed bin);
             outlet [m] (required); bin_width [m] (diameter of a circular bin, width of a plane one); bin_height [m]
+            (height of the vertical bin above the hopper; the wall loads, the funnel-flow field and the funnel-flow
+            outlet design need bin_width and bin_height)
 [fluid]     density [kg/m³], viscosity [Pa s]: the interstitial gas or liquid (air by default)
 [analysis]  flow_pattern, discharge, wall_loads, outlet, funnel_flow, regime, dem: true or false (what to answer;
             by default everything the scene has the data for, and no DEM)
@@ -76,6 +78,17 @@ def _pairs(table: dict, name: str, key: str) -> tuple[tuple[float, float], ...]:
     return tuple(out)
 
 
+def _outlet_data(key: str, points: tuple[tuple[float, float], ...]) -> None:
+    """Check measured points (material.flow_function or wall_friction) as the outlet design reads them
+    (hopper.outlet.flowfunction: σ1 increasing strictly, 0 ≤ σc ≤ σ1), the key named."""
+    from hopper.outlet.flowfunction import FlowFunction, WallFriction
+
+    try:
+        (FlowFunction if key == "flow_function" else WallFriction)(points=points)
+    except InvalidInput as exc:
+        raise InvalidInput(f"material.{exc}") from None
+
+
 def _table(data: dict, name: str, required: bool = False) -> dict:
     if name not in data:
         if required:
@@ -125,7 +138,7 @@ class Hopper:
     half_angle: float
     outlet: float
     bin_width: float | None = None
-    bin_height: float = 0.0
+    bin_height: float | None = None
 
     @property
     def flat_bottom(self) -> bool:
@@ -193,6 +206,8 @@ def scene_from_dict(data: dict, path: str = "scene") -> DesignScene:
     for k, (s1, w) in enumerate(wall, start=1):
         if not (s1 > 0 and 0 <= w < phi):
             raise InvalidInput(f"material.wall_friction point {k}: need σ1 > 0 kPa and 0 ≤ φ_w < φ = {phi:g}°")
+    if wall:
+        _outlet_data("wall_friction", wall)
     bulk = _number(m, "material", "bulk_density", 1.0, 3e4, " kg/m³", required=True)
     d = _number(m, "material", "particle_diameter", 1e-9, 1.0, " m")
     rho_s = _number(m, "material", "particle_density", 1.0, 3e4, " kg/m³")
@@ -201,6 +216,8 @@ def scene_from_dict(data: dict, path: str = "scene") -> DesignScene:
     if "flow_function" in m and "flowability" in m:
         raise InvalidInput("material: give flow_function or flowability, not both")
     flow_function = _pairs(m, "material", "flow_function") if "flow_function" in m else ()
+    if flow_function:
+        _outlet_data("flow_function", flow_function)
     flowability = _number(m, "material", "flowability", 1.0, 1e6, "", closed=False)
     b = _number(m, "material", "b_coefficient", 1e-9, 1e3, " m")
     for key in ("name", "source"):
@@ -220,7 +237,7 @@ def scene_from_dict(data: dict, path: str = "scene") -> DesignScene:
         raise InvalidInput(f"hopper.bin_width = {bin_width:g} m must exceed hopper.outlet = {outlet:g} m")
     if half == 90.0 and bin_width is None:
         raise InvalidInput("missing key hopper.bin_width (a flat-bottomed bin, half_angle = 90, needs its width)")
-    bin_height = _number(h, "hopper", "bin_height", 0.0, 1e3, " m", default=0.0)
+    bin_height = _number(h, "hopper", "bin_height", 1e-6, 1e3, " m")
     if d is not None and not outlet > d:
         raise InvalidInput(f"hopper.outlet = {outlet:g} m must be wider than material.particle_diameter = {d:g} m")
     hopper = Hopper(geometry, half, outlet, bin_width, bin_height)
@@ -234,15 +251,17 @@ def scene_from_dict(data: dict, path: str = "scene") -> DesignScene:
     for key, value in a.items():
         if not isinstance(value, bool):
             raise InvalidInput(f"analysis.{key} must be true or false, got {value!r}")
-    analysis = {"flow_pattern": True, "discharge": True, "wall_loads": bin_width is not None,
+    has_bin = bin_width is not None and bin_height is not None
+    analysis = {"flow_pattern": True, "discharge": True, "wall_loads": has_bin,
                 "outlet": bool(flow_function) or flowability is not None,
-                "funnel_flow": b is not None and bin_width is not None, "regime": True, "dem": False, **a}
+                "funnel_flow": b is not None and has_bin, "regime": True, "dem": False, **a}
     if analysis["outlet"] and not (flow_function or flowability is not None):
         raise InvalidInput("analysis.outlet = true needs material.flow_function or material.flowability")
-    if analysis["wall_loads"] and bin_width is None:
-        raise InvalidInput("analysis.wall_loads = true needs hopper.bin_width")
-    if analysis["funnel_flow"] and (b is None or bin_width is None):
-        raise InvalidInput("analysis.funnel_flow = true needs material.b_coefficient and hopper.bin_width")
+    if analysis["wall_loads"] and not has_bin:
+        raise InvalidInput("analysis.wall_loads = true needs hopper.bin_width and hopper.bin_height")
+    if analysis["funnel_flow"] and (b is None or not has_bin):
+        raise InvalidInput("analysis.funnel_flow = true needs material.b_coefficient, hopper.bin_width and "
+                           "hopper.bin_height")
     if analysis["dem"]:
         for table in ("particles", "contact", "run"):
             if table not in data:

@@ -49,7 +49,8 @@ UNITS: dict[str, str | tuple[str, ...]] = {
     "bin_wall_normal_at_transition": "kPa", "transition_vertical_stress": "kPa", "wall_ratio": DIMENSIONLESS,
     "slice_exponent": DIMENSIONLESS, "slice_wall_normal": DIMENSIONLESS, "radial_wall_ratio": DIMENSIONLESS,
     "radial_slice_exponent": DIMENSIONLESS, "distribution_factor": DIMENSIONLESS, "lateral_ratio": DIMENSIONLESS,
-    "lateral_ratio_source": TEXT, "characteristic_depth": "m", "janssen_asymptote": "kPa", "methods": TEXT,
+    "lateral_ratio_source": TEXT, "characteristic_depth": "m", "janssen_asymptote": "kPa",
+    "janssen_asymptote_reason": TEXT, "methods": TEXT,
     "hopper_radial": TEXT, "hopper_slice": TEXT, "hopper_radial_slice": TEXT, "bin_janssen": TEXT, "switch": TEXT,
     # ------------------------------------------------------------------ discharge (hopper discharge)
     "dimensionless_discharge": DIMENSIONLESS, "mass_flow_rate": "kg/s", "volumetric_flow_rate": "m³/s",

@@ -125,6 +125,35 @@ def test_only_what_the_scene_asks_is_computed():
     d = run_design(scene_from_dict(data))
     assert set(d.steps) == {"flow_pattern"}
     assert set(run_design(default_scene()).steps) == {"flow_pattern", "discharge", "wall_loads", "regime"}
+    # a bin without its height: no wall loads (nothing is put in its place), and a funnel-flow outlet design,
+    # which needs the consolidation at the bottom of the bin, is not answered and says why
+    data = copy.deepcopy(BEADS)
+    data["hopper"].update(bin_width=0.5, half_angle=50.0)
+    data["material"]["flowability"] = 3.0
+    d = run_design(scene_from_dict(data))
+    assert "wall_loads" not in d.steps and "wall_loads" not in d.skipped
+    assert d.steps["flow_pattern"].result["flow_pattern"] == "funnel"
+    assert "needs hopper.bin_width and hopper.bin_height" in d.skipped["outlet"]
+
+
+def test_mass_flow_by_the_existence_limit_says_when_the_wall_material_may_be_stagnant():
+    """φ = 25°, φ_w = 15°: the field exists up to 46.47°, but from 44.03° (`hopper critical-angle`'s velocity limit)
+    its velocity profile vanishes inside the hopper; a 45° hopper is mass flow by Jenike's criterion with that
+    caveat, a 20° one without. Below φ = 25° the limit carries no error bar."""
+    from hopper.stress.radial import solve_radial_field
+
+    def pattern(phi, phi_w, half_angle):
+        return run_design(scene_from_dict({"material": {"phi": phi, "phi_w": phi_w, "bulk_density": 1500.0},
+                                           "hopper": {"geometry": "cone", "half_angle": half_angle,
+                                                      "outlet": 0.1}})).steps["flow_pattern"].result
+
+    wide, narrow = pattern(25.0, 15.0, 45.0), pattern(25.0, 15.0, 20.0)
+    assert wide["flow_pattern"] == narrow["flow_pattern"] == "mass"
+    zero = solve_radial_field(25.0, 15.0, 45.0, "cone").velocity_zero_angle
+    assert zero is not None and f"vanishes at θ = {zero:.2f}°" in wide["reason"]
+    assert narrow["reason"] is None and narrow["margin_error"] is not None
+    low = pattern(24.0, 12.0, 30.0)
+    assert low["margin_error"] is None and "indicative only" in low["reason"]
 
 
 DEM_SCENE = """

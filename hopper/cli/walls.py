@@ -49,8 +49,9 @@ def _table(loads) -> str:
         f"slice method: passive F = {loads.passive_slice.wall_ratio:.6g} (n = {loads.passive_slice.exponent:.6g}); "
         f"radial-field F = {loads.radial_slice.wall_ratio:.6g} (n = {loads.radial_slice.exponent:.6g}, "
         f"distribution factor {loads.distribution_factor:.4g})",
-        f"bin (Janssen): K = {loads.janssen.lateral_ratio:.4g} ({k_name}), z0 = "
-        f"{loads.janssen.characteristic_depth_m:.4g} m, p_h(deep) = {d['janssen_asymptote']:.4g} kPa",
+        f"bin (Janssen): K = {loads.janssen.lateral_ratio:.4g} ({k_name}), "
+        + (f"z0 = {d['characteristic_depth']:.4g} m, p_h(deep) = {d['janssen_asymptote']:.4g} kPa"
+           if d["janssen_asymptote"] is not None else d["janssen_asymptote_reason"]),
         "",
         "heights above the virtual apex; stresses in kPa; tau_w = tan(phi_w) sigma_n; "
         "bin rows: Janssen in every column",

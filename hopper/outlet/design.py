@@ -185,11 +185,14 @@ def outlet_design(phi: float, wall_friction: WallFriction | float, half_angle: f
         return _funnel_design(common, phi, geometry, flow_function, wall, density, bin_width, bin_height, g)
 
     factors: dict[float, float] = {}
+    caveats: list[str] = []  # the flow factors' own (H extrapolated, the velocity vanishing inside), then the design's
 
     def ff_at(s1: float) -> float:
         phi_w = wall.at(s1)
         if phi_w not in factors:
-            factors[phi_w] = flow_factor(phi, phi_w, half_angle, geometry).flow_factor
+            ff = flow_factor(phi, phi_w, half_angle, geometry)
+            factors[phi_w] = ff.flow_factor
+            caveats.extend(c for c in ff.caveats if c not in caveats)
         return factors[phi_w]
 
     try:
@@ -197,7 +200,6 @@ def outlet_design(phi: float, wall_friction: WallFriction | float, half_angle: f
     except NoRadialField as exc:
         raise NoRadialField(f"{exc}: the flow factor of mass flow is not defined there, the hopper discharges in "
                             "funnel flow (size its outlet against ratholes: flow pattern funnel)") from None
-    caveats: list[str] = []
     try:
         if flow_function.flowability is not None and wall.angle is not None:
             raise NoCriticalPoint(_constant_verdict(flow_function.flowability, ff_value))
@@ -206,8 +208,9 @@ def outlet_design(phi: float, wall_friction: WallFriction | float, half_angle: f
     except NoCriticalPoint as exc:
         return OutletDesign(**common, flow_factor=ff_value, flow_factor_reason=None, critical_point=None,
                             min_outlet=None, min_outlet_reason=str(exc), rathole_diameter=None,
-                            rathole_diameter_reason="mass flow: the whole contents move, no rathole forms")
-    caveats += cp.caveats
+                            rathole_diameter_reason="mass flow: the whole contents move, no rathole forms",
+                            caveats=tuple(caveats))
+    caveats.extend(c for c in cp.caveats if c not in caveats)
     if wall.points and wall.held(cp.consolidation_stress):
         caveats.append("φ_w is held at the nearest measured point at the critical stress")
     min_outlet = H * cp.strength * 1e3 / (density * g)

@@ -170,6 +170,15 @@ class WallLoads:
         slice method sets to 1)."""
         return self.radial_slice.wall_ratio / self.passive_slice.wall_ratio
 
+    def _janssen_depth(self) -> dict:
+        """Janssen's depth z0 (m) and deep-bin wall pressure (kPa), or null with the reason for a frictionless wall."""
+        if self.janssen.wall_friction == 0.0:
+            return {"characteristic_depth": None, "janssen_asymptote": None, "janssen_asymptote_reason": (
+                "a frictionless wall (φ_w = 0) carries no weight: no Janssen depth z0 and no asymptote, the bin "
+                "pressure grows hydrostatically, K ρ_b g z")}
+        return {"characteristic_depth": self.janssen.characteristic_depth_m,
+                "janssen_asymptote": self.janssen.asymptotic_wall_normal_pa / 1e3}
+
     def to_dict(self) -> dict:
         """JSON-ready result under the JSON vocabulary (hopper.units): lengths in m, stresses in kPa, the profiles,
         the switch stress, the coefficients and the methods used."""
@@ -209,8 +218,7 @@ class WallLoads:
             "distribution_factor": self.distribution_factor,
             "lateral_ratio": self.janssen.lateral_ratio,
             "lateral_ratio_source": self.janssen.lateral_ratio_source,
-            "characteristic_depth": self.janssen.characteristic_depth_m,
-            "janssen_asymptote": self.janssen.asymptotic_wall_normal_pa / 1e3,
+            **self._janssen_depth(),
             "method": SWITCH_METHOD,
             "methods": METHODS,
         }

@@ -25,6 +25,19 @@ def test_default_table_shows_heights_stresses_and_the_switch_stress():
     assert float(rows[-1][2]) == 0.0  # Janssen: no pressure at the free surface
 
 
+def test_a_frictionless_wall_has_no_janssen_asymptote_and_says_so():
+    """φ_w = 0: z0 = A/(K μ U) and p_h(∞) = ρ_b g A/(μ U) are infinite (Janssen), so they are null with the reason;
+    the rest of the answer stands: the bin's vertical stress is hydrostatic, ρ_b g h, under the hopper."""
+    result = _run("walls", "--phi-w", "0", "--json")
+    assert result.exit_code == 0, result.output
+    d = json.loads(result.stdout)
+    assert d["characteristic_depth"] is None and d["janssen_asymptote"] is None
+    assert "frictionless" in d["janssen_asymptote_reason"]
+    assert d["transition_vertical_stress"] == pytest.approx(1520.0 * 9.80665 * 0.6 / 1e3, rel=1e-12)
+    text = _run("walls", "--phi-w", "0")
+    assert text.exit_code == 0 and "no Janssen depth" in text.stdout
+
+
 def test_json_has_the_required_keys_and_matches_the_api():
     result = _run("walls", "--json", "--rows", "4", "--geometry", "wedge", "--hopper-height", "0.25")
     assert result.exit_code == 0, result.output

@@ -91,6 +91,19 @@ def test_funnel_flow_gives_the_rathole_diameter_between_schulzes_bounds():
     assert slot.rathole_diameter is None and "doming" in slot.rathole_diameter_reason
 
 
+def test_the_flow_factors_caveats_reach_the_design():
+    """A 45° cone (φ = 25°, φ_w = 15°): H(θ) read beyond Jenike & Leser's 0–40° chart and a radial field whose
+    velocity vanishes inside the hopper; the design is the flow factor's, so it carries both caveats, with or
+    without a critical point; a 20° cone has neither."""
+    ff = flow_factor(25.0, 15.0, 45.0, "cone")
+    assert len(ff.caveats) == 2
+    for material in (COHESIVE, FlowFunction(flowability=20.0)):  # a critical point, and none (free flowing)
+        d = outlet_design(25.0, 15.0, 45.0, "cone", material)
+        assert all(c in d.caveats for c in ff.caveats), d.caveats
+        assert d.to_dict()["caveats"] == list(d.caveats)
+    assert not any("chart" in c or "vanishes" in c for c in outlet_design(25.0, 15.0, 20.0, "cone", COHESIVE).caveats)
+
+
 def test_mass_flow_design_beyond_the_limit_says_it_is_funnel_flow():
     with pytest.raises(NoRadialField, match="funnel flow"):
         outlet_design(40.0, 20.0, 31.0, "cone", COHESIVE)
