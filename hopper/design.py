@@ -188,6 +188,7 @@ def funnel_flow(scene: DesignScene, pattern: str) -> tuple[str, dict]:
     height = h.bin_height
     flow = solve_kinematic(h.geometry, h.bin_width, h.outlet, height, m.b_coefficient, cells=100, steps=100)
     return flow.model, {"wall_contact_height": flow.wall_contact_height_m,
+                        "wall_contact_reason": flow.wall_contact_reason,
                         "reference_error_top": flow.diagnostics.reference_error_top, "reason": None}
 
 

@@ -62,7 +62,7 @@ UNITS: dict[str, str | tuple[str, ...]] = {
     # ------------------------------------------------------------------ kinematic model (hopper kinematic)
     "height": "m", "b_coefficient": "m", "flow_rate": ("m³/s", "1"), "outlet_condition": TEXT, "scheme": TEXT,
     "cells": DIMENSIONLESS, "steps": DIMENSIONLESS, "stagnant_fraction": DIMENSIONLESS, "virtual_origin": "m",
-    "plug_velocity": ("m/s", "1/m²", "1/m"), "wall_contact_height": "m", "diagnostics": TEXT,
+    "plug_velocity": ("m/s", "1/m²", "1/m"), "wall_contact_height": "m", "wall_contact_reason": TEXT, "diagnostics": TEXT,
     "flux_drift": DIMENSIONLESS, "min_velocity_ratio": DIMENSIONLESS, "symmetry_error": DIMENSIONLESS,
     "reference_error_top": DIMENSIONLESS, "reference_error_field": DIMENSIONLESS, "reference_terms": DIMENSIONLESS,
     "reference_heights": DIMENSIONLESS, "outlet_cells": DIMENSIONLESS, "solve_time": "s", "reference_time": "s",

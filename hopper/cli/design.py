@@ -53,9 +53,9 @@ def summary_lines(design) -> list[tuple[str, str]]:
         out.append(("outlet", text))
     if "funnel_flow" in steps:
         r = steps["funnel_flow"].result
-        contact = ("does not reach the wall" if r["wall_contact_height"] is None
-                   else f"reaches the wall at {r['wall_contact_height']:.3g} m")
-        out.append(("funnel-flow field", f"the flowing zone {contact} [{steps['funnel_flow'].model}]"))
+        contact = (r["wall_contact_reason"] if r["wall_contact_height"] is None
+                   else f"the flowing zone reaches the wall at {r['wall_contact_height']:.3g} m")
+        out.append(("funnel-flow field", f"{contact} [{steps['funnel_flow'].model}]"))
     if "regime" in steps:
         r = steps["regime"].result
         if r["shear_rate"] is None:

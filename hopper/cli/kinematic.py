@@ -53,8 +53,8 @@ def _table(flow, rows: int, normalised: bool) -> str:
     across = "x" if flow.geometry == "wedge" else "r"
     inward = np.max(-flow.horizontal_velocity_m_s * np.sign(flow.x_m), axis=1)
     q = "Q = 1 (velocities are v/Q)" if normalised else f"Q = {flow.flow_rate:g} {flow.flow_rate_unit}"
-    contact = (f"{flow.wall_contact_height_m:.4g} m" if flow.wall_contact_height_m is not None
-               else f"not below {flow.height_m:g} m")
+    contact = (f"z = {flow.wall_contact_height_m:.4g} m" if flow.wall_contact_height_m is not None
+               else f"— ({flow.wall_contact_reason})")
     error = ("not computed (the series would be too long)" if d.reference_error_top is None else
              f"{d.reference_error_top:.2e} at the top, {d.reference_error_field:.2e} max over z ≥ 0.1 H")
     lines = [
@@ -64,7 +64,7 @@ def _table(flow, rows: int, normalised: bool) -> str:
                                              if flow.source == "point" else "")
         + f"; {flow.scheme}, {flow.cells} cells x {flow.steps} steps ({d.outlet_cells:.3g} cells across the outlet)",
         f"plug velocity far above the outlet: {flow.plug_velocity_m_s:.6g} {unit}",
-        f"flowing zone (v ≥ {flow.stagnant_fraction:g} v_centre) reaches the wall at z = {contact}",
+        f"flowing zone (v ≥ {flow.stagnant_fraction:g} v_centre) reaches the wall at {contact}",
         "",
         f"{'z_m':>8} {'v_centre':>12} {'v_wall':>12} {'v_wall/v_c':>10} {'stagnant_' + across + '_m':>14} "
         f"{'max_inward_u':>12}",
@@ -109,9 +109,10 @@ def kinematic_chart(output: str, as_json: bool, flow_rate: float | None, **optio
 
     flow = _solve(flow_rate, **options)
     info = save_figure(kinematic_figure(flow), output)
-    contact = ("" if flow.wall_contact_height_m is None
+    contact = (f"; {flow.wall_contact_reason}" if flow.wall_contact_height_m is None
                else f"; flowing zone meets the wall at z = {flow.wall_contact_height_m:.4g} m")
-    emit({**info, "wall_contact_height": flow.wall_contact_height_m}, as_json,
+    emit({**info, "wall_contact_height": flow.wall_contact_height_m, "wall_contact_reason": flow.wall_contact_reason},
+         as_json,
          f"{wrote(info)}: {flow.geometry}, {flow.cells} cells x {flow.steps} steps{contact}")
 
 

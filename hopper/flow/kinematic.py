@@ -70,6 +70,10 @@ SERIES_CHUNK = 2048
 """Modes summed at a time, which bounds the memory of the series to cells × 2048 numbers."""
 
 REFERENCE_FLOOR = 0.1
+MIN_CONTACT_STEPS = 10
+"""The wall-contact height is interpolated between grid heights; one found within the first MIN_CONTACT_STEPS
+z-steps above the outlet is not resolved by the grid and is not given (a convention: the interpolation across
+coarser steps moved it by up to a factor 4 in a test of --height)."""
 """`reference_error_field` is taken over z ≥ 0.1 H: just above an orifice (a discontinuous start) every marching
 scheme has an O(1) local error (it smooths the profile's corners), which is not a measure of the solution above."""
 
@@ -302,7 +306,8 @@ class KinematicFlow:
     `streamline_fractions[k]` of the flux between it and the centre line (plane: of the flux on its side).
     `stagnant_boundary_m[i]` is where v first falls below `stagnant_fraction` × the centre-line velocity, going out
     from the centre line (the wall position where it does not: `flowing_at_wall`); `wall_contact_height_m` is the
-    lowest height at which the flowing zone reaches the wall (None if not below H).
+    lowest height at which the flowing zone reaches the wall, or None with `wall_contact_reason` (not below H, or
+    within MIN_CONTACT_STEPS z-steps of the outlet, where the grid cannot place it).
     """
 
     geometry: str
@@ -332,6 +337,7 @@ class KinematicFlow:
     streamlines_m: np.ndarray
     diagnostics: KinematicDiagnostics
     model: str = MODEL
+    wall_contact_reason: str | None = None
 
     @property
     def flow_rate_unit(self) -> str:
@@ -361,6 +367,7 @@ class KinematicFlow:
             "solver": self.solver, "cells": self.cells, "steps": self.steps,
             "stagnant_fraction": self.stagnant_fraction, "virtual_origin": self.virtual_origin_m,
             "plug_velocity": self.plug_velocity_m_s, "wall_contact_height": self.wall_contact_height_m,
+            "wall_contact_reason": self.wall_contact_reason,
             "diagnostics": {"flux_drift": d.flux_drift, "min_velocity_ratio": d.min_velocity_ratio,
                             "symmetry_error": d.symmetry_error, "reference_error_top": d.reference_error_top,
                             "reference_error_field": d.reference_error_field, "reference_terms": d.reference_terms,
@@ -453,6 +460,19 @@ def _wall_contact(z: np.ndarray, ratio: np.ndarray, fraction: float) -> float | 
     return float(z[k - 1] + t * (z[k] - z[k - 1]))
 
 
+def _resolved_contact(z: np.ndarray, ratio: np.ndarray, fraction: float) -> tuple[float | None, str | None]:
+    """The wall-contact height (m) if the grid resolves it, else None and why (see MIN_CONTACT_STEPS)."""
+    contact = _wall_contact(z, ratio, fraction)
+    dz = float(z[1] - z[0])
+    if contact is None:
+        return None, f"the flowing zone does not reach the wall below z = {z[-1]:g} m"
+    if contact < MIN_CONTACT_STEPS * dz:
+        return None, (f"the flowing zone meets the wall within {MIN_CONTACT_STEPS} z-steps of the outlet (about "
+                      f"{contact:.2g} m, dz = {dz:.3g} m), where the grid cannot place it: use more steps or a "
+                      "lower height")
+    return contact, None
+
+
 def check_inputs(geometry: str, bin_width: float, outlet: float, height: float, b_coefficient: float,
                  flow_rate: float) -> tuple[str, float, float, float, float, float]:
     """Validate the physical inputs (metres; Q in m²/s for the wedge, m³/s for the cone); returns them."""
@@ -509,6 +529,7 @@ def solve_kinematic(geometry: str, bin_width: float, outlet: float, height: floa
     centre = _centre_values(geo, v)
     wall_v = v[:, -1]
     boundary, at_wall = _stagnant_boundary(geo, v, centre, stagnant_fraction)
+    contact, contact_reason = _resolved_contact(z, wall_v / centre, stagnant_fraction)
     fractions = np.arange(1, streamlines + 1) / (streamlines + 1)
 
     started = time.perf_counter()
@@ -542,7 +563,7 @@ def solve_kinematic(geometry: str, bin_width: float, outlet: float, height: floa
         stagnant_fraction=stagnant_fraction, virtual_origin_m=z0, x_m=geo.centres, z_m=z, velocity_m_s=v,
         horizontal_velocity_m_s=_horizontal_velocity(geo, v, b_coefficient), flux=flux,
         centre_velocity_m_s=centre, wall_velocity_m_s=wall_v, stagnant_boundary_m=boundary, flowing_at_wall=at_wall,
-        wall_contact_height_m=_wall_contact(z, wall_v / centre, stagnant_fraction),
+        wall_contact_height_m=contact, wall_contact_reason=contact_reason,
         streamline_fractions=fractions, streamlines_m=_streamlines(geo, v, flux, fractions),
         diagnostics=diagnostics,
     )

@@ -223,3 +223,21 @@ def test_any_valid_input_gives_a_finite_non_negative_conserving_field(geometry, 
     assert flow.diagnostics.flux_drift < 10 * (roundoff_per_step(flow) * steps + np.finfo(float).eps * cells)
     assert np.all((flow.stagnant_boundary_m > 0) & (flow.stagnant_boundary_m <= flow.x_m.max() + width))
     assert np.all(np.diff(flow.streamlines_m, axis=0) >= -1e-12)  # streamlines ordered by their flux fraction
+
+
+def test_a_wall_contact_the_grid_cannot_place_is_not_given():
+    """The height where the flowing zone meets the wall (B = 5 mm, 0.3 m cone bin, 0.05 m outlet) does not depend
+    on how far up the march goes while the z-steps resolve it (0.6 m and 2 m agree to 1 %); marched so far that it
+    falls within the first MIN_CONTACT_STEPS steps (100 m: dz = 0.5 m; one step), it is not given, with the reason."""
+    from hopper.flow.kinematic import MIN_CONTACT_STEPS
+
+    fine, taller = (solve_kinematic("cone", 0.3, 0.05, h, 0.005) for h in (0.6, 2.0))
+    assert fine.wall_contact_height_m == pytest.approx(taller.wall_contact_height_m, rel=0.01)
+    assert fine.wall_contact_height_m > MIN_CONTACT_STEPS * fine.height_m / fine.steps
+    for coarse in (solve_kinematic("cone", 0.3, 0.05, 100.0, 0.005), solve_kinematic("cone", 0.3, 0.05, 0.6, 0.005,
+                                                                                       steps=1)):
+        assert coarse.wall_contact_height_m is None
+        assert "grid cannot place it" in coarse.wall_contact_reason
+        assert coarse.to_dict()["wall_contact_reason"] == coarse.wall_contact_reason
+    high = solve_kinematic("cone", 0.3, 0.05, 0.05, 0.005, steps=400)  # stops below the contact
+    assert high.wall_contact_height_m is None and "does not reach the wall" in high.wall_contact_reason
