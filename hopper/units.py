@@ -32,7 +32,7 @@ UNITS: dict[str, str | tuple[str, ...]] = {
     "outlet": "m", "gravity": "m/s²",
     # ------------------------------------------------------------------ radial stress field (hopper stress)
     "s_axis": DIMENSIONLESS, "s_wall": DIMENSIONLESS, "wall_normal": DIMENSIONLESS, "wall_shear": DIMENSIONLESS,
-    "axis_slope": DIMENSIONLESS, "beta_w": "deg", "psi_max": "deg", "velocity_zero_angle": "deg",
+    "axis_slope": DIMENSIONLESS, "beta_w": "deg", "psi_max": "deg", "velocity_zero_angle": "deg", "velocity_zero_angle_reason": TEXT,
     "solver": TEXT, "rtol": DIMENSIONLESS, "shots": DIMENSIONLESS, "rhs_evaluations": DIMENSIONLESS,
     "wall_residual": "rad", "wall_friction_residual": DIMENSIONLESS, "second_solution": TEXT,
     "profile": TEXT, "theta": "deg", "s": DIMENSIONLESS, "psi": "deg", "sigma_rr": DIMENSIONLESS,

@@ -12,7 +12,8 @@ def _limit_line(field) -> tuple[dict, str]:
     from hopper.stress.limits import critical_half_angle
 
     if field.geometry != "cone":
-        return {"mass_flow_limit": None, "margin": None}, "no plane-flow mass-flow limit from the radial field"
+        reason = "no plane-flow mass-flow limit from the radial field"
+        return {"mass_flow_limit": None, "margin": None, "mass_flow_limit_reason": reason}, reason
     try:
         limit = critical_half_angle(field.phi, field.phi_w)
     except HopperError as exc:

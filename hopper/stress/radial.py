@@ -34,7 +34,7 @@ import numpy as np
 from hopper.defaults import GEOMETRY_M
 from hopper.errors import InvalidInput, NoRadialField, SolverFailure
 from hopper.stress import brent, dop853
-from hopper.stress.equations import axis_slope_min, axis_stress, wall_beta
+from hopper.stress.equations import VELOCITY_POLE_DEG, axis_slope_min, axis_stress, wall_beta
 from hopper.validation import friction_pair, geometry as check_geometry, half_angle as half_angle_check, in_open_range
 
 #: start the cone just off its regular singular point; the neglected series terms are O((θ0/θ_w)²)
@@ -275,6 +275,8 @@ class RadialField:
             "beta_w": math.degrees(self.beta_w),
             "psi_max": self.psi_max,
             "velocity_zero_angle": self.velocity_zero_angle,
+            **({} if self.velocity_zero_angle is not None else {"velocity_zero_angle_reason": (
+                f"ψ stays below {VELOCITY_POLE_DEG:g}° inside the hopper: the velocity profile does not vanish")}),
             "solver": self.info.to_dict(),
         }
 

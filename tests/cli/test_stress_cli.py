@@ -83,3 +83,15 @@ def test_console_script_one_line_on_stderr():
     assert p.stderr.strip() == ("hopper: error: no radial stress field: half-angle 31° exceeds the mass-flow limit "
                                 f"{LIMIT_40_20} (φ = 40°, φ_w = 20°, cone)")
     assert p.stdout == ""
+
+
+@pytest.mark.parametrize("args", [(), ("--geometry", "wedge"), ("--half-angle", "45")])
+def test_every_null_in_the_json_has_its_reason(args):
+    """A null is an answer only with its reason beside it (`key_reason`): the velocity that does not vanish, the
+    wedge's missing plane-flow limit; where the velocity does vanish (45°: ψ reaches 135°), the angle is given."""
+    d = json.loads(invoke("stress", "--json", *args).stdout)
+    nulls = [k for k, v in d.items() if v is None and k != "margin"]  # margin: null with mass_flow_limit, same reason
+    assert all(d.get(k + "_reason") for k in nulls)
+    assert ("velocity_zero_angle" in nulls) == (args != ("--half-angle", "45"))
+    if d["mass_flow_limit"] is None:
+        assert d["margin"] is None and d["mass_flow_limit_reason"]
