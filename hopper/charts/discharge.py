@@ -33,7 +33,7 @@ def discharge_chart(phis=(20.0, 25.0), phi_w: float = 15.0, geometry: str = "con
     """Draw V/√(gD) against θ_w (deg) for `models` and each φ (deg); Beverloo only with outlet and particle size."""
     half_angles = (np.arange(1.0, 60.01, 1.0) if half_angles is None
                    else np.array([validation.half_angle(t) for t in half_angles]))
-    phis = [validation.in_open_range("phi", phi, 0.0, 90.0, "°") for phi in phis]
+    phis = [validation.friction_pair(phi, phi_w)[0] for phi in phis]  # every curve's φ above φ_w
     phi_w = validation.wall_friction(phi_w)
     models = [m for m in models if m != "beverloo" or (outlet is not None and particle_diameter is not None)]
     figure = Figure(figsize=(7.5, 5.0), layout="constrained")

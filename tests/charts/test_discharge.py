@@ -46,3 +46,11 @@ def test_bad_points_file_exits_2_with_one_line(tmp_path):
     bad.write_text("half_angle_deg,dimensionless_discharge\n10,1\n")
     result = CliRunner().invoke(main, ["chart", "discharge", "-o", str(tmp_path / "d.png"), "--points", str(bad)])
     assert result.exit_code == 2 and len(result.output.strip().splitlines()) == 1
+
+
+def test_a_curve_whose_phi_is_below_the_wall_angle_is_refused(tmp_path, user_error):
+    """φ_w ≥ φ has no answer from any φ-dependent model; one such φ among several is refused, not drawn empty."""
+    result = CliRunner().invoke(main, ["chart", "discharge", "-o", str(tmp_path / "d.png"), "--phi", "10", "--phi",
+                                       "25", "--phi-w", "15"])
+    user_error(result)
+    assert "phi = 10°" in result.output and not (tmp_path / "d.png").exists()
