@@ -31,6 +31,9 @@ class HopperGroup(click.Group):
             rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
         except click.exceptions.Exit as exc:
             sys.exit(exc.exit_code)
+        except click.exceptions.NoArgsIsHelpError as exc:  # `hopper`, `hopper chart`, ...: the help, as --help
+            click.echo(exc.ctx.get_help())
+            sys.exit(0)
         except (click.exceptions.Abort, KeyboardInterrupt):
             click.echo("hopper: interrupted", err=True)
             sys.exit(EXIT_INTERRUPTED)

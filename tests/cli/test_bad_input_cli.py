@@ -92,3 +92,11 @@ def test_a_full_standard_output_is_one_line_and_exit_2():
                              stdout=full, stderr=subprocess.PIPE, text=True)
     assert run.returncode == 2 and run.stderr.strip() == ("hopper: error: cannot write to standard output: No space "
                                                           "left on device")
+
+
+@pytest.mark.parametrize("group", [[], ["chart"], ["dem"], ["bench"]])
+def test_a_group_without_its_command_prints_its_help(group):
+    """Not an error squashed into one line: the group's help, as with --help, and exit 0."""
+    result = CliRunner().invoke(main, group)
+    assert result.exit_code == 0, result.output
+    assert result.stdout == CliRunner().invoke(main, [*group, "--help"]).stdout and "Commands:" in result.stdout
