@@ -520,14 +520,21 @@ def read_checkpoint(path: str) -> dict[str, np.ndarray]:
     try:
         loaded = np.load(path, allow_pickle=False)
     except Exception as exc:  # noqa: BLE001 (see the docstring)
-        raise InvalidInput(f"{where} is not a readable checkpoint: {exc or type(exc).__name__}") from None
+        raise _unreadable(where, exc) from None
     if not isinstance(loaded, np.lib.npyio.NpzFile):
         raise InvalidInput(f"{where} is not a checkpoint (.npz archive): it holds a single array")
     try:
         with loaded as npz:
             return {k: npz[k] for k in npz.files}
     except Exception as exc:  # noqa: BLE001
-        raise InvalidInput(f"{where} is not a readable checkpoint: {exc or type(exc).__name__}") from None
+        raise _unreadable(where, exc) from None
+
+
+def _unreadable(where: str, exc: Exception) -> InvalidInput:
+    """numpy reads other files as pickles and names allow_pickle, the switch that would load them unsafely: that is
+    not advice to pass on."""
+    why = "not an .npz archive of plain arrays" if "pickle" in str(exc) else (str(exc) or type(exc).__name__)
+    return InvalidInput(f"{where} is not a readable checkpoint: {why}")
 
 
 def _check_arrays(data: dict, expected: dict, where: str) -> None:

@@ -329,7 +329,7 @@ def test_damaged_checkpoints_are_refused_in_one_line(tmp_path, user_error, check
     scene_path, arrays = checkpoint
     path = _damaged(damage, arrays, tmp_path)
     line = user_error(run("dem", "run", scene_path, "--checkpoint", path))
-    assert "checkpoint" in line
+    assert "checkpoint" in line and "allow_pickle" not in line  # numpy's advice to load it unsafely is not passed on
 
 
 @pytest.mark.parametrize("damage", ["history row out of range", "history row shared", "free history row not zero"])
