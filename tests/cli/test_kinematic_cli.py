@@ -32,13 +32,14 @@ def test_default_table_reports_the_field_and_its_accuracy():
 
 def test_json_matches_the_api_and_carries_the_version_and_units():
     args = ["--geometry", "wedge", "--bin-width", "0.2", "--outlet", "0.02", "--height", "0.4",
-            "--flow-rate", "2e-3", "--cells", "50", "--steps", "40", "--rows", "5"]
+            "--flow-rate", "2e-3", "--cells", "50", "--steps", "80", "--rows", "5"]
     result = _run("kinematic", *B_OPT, *args, "--json")
     assert result.exit_code == 0, result.output
     d = json.loads(result.stdout)
-    api = solve_kinematic("wedge", 0.2, 0.02, 0.4, 0.005, 2e-3, cells=50, steps=40)
+    api = solve_kinematic("wedge", 0.2, 0.02, 0.4, 0.005, 2e-3, cells=50, steps=80)
     assert d["version"] == hopper.__version__ and d["model"] == api.model
     assert d["units"]["flow_rate"] == "m²/s" and d["units"]["velocity"] == "m/s"
+    assert api.wall_contact_height_m is not None  # resolved: 80 steps put it 17 steps above the outlet
     assert d["wall_contact_height"] == pytest.approx(api.wall_contact_height_m, rel=1e-12)
     assert len(d["z"]) == 5 and np.asarray(d["velocity"]).shape == (5, 50)
     assert np.allclose(d["velocity"][-1], api.velocity_m_s[-1], rtol=1e-12)
