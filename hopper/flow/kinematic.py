@@ -73,7 +73,7 @@ REFERENCE_FLOOR = 0.1
 MIN_CONTACT_STEPS = 10
 """The wall-contact height is interpolated between grid heights; one found within the first MIN_CONTACT_STEPS
 z-steps above the outlet is not resolved by the grid and is not given (a convention: the interpolation across
-coarser steps moved it by up to a factor 4 in a test of --height)."""
+coarser steps moved a 0.195 m contact to 0.043 m, a factor 4.5, with --height 100)."""
 """`reference_error_field` is taken over z ≥ 0.1 H: just above an orifice (a discontinuous start) every marching
 scheme has an O(1) local error (it smooths the profile's corners), which is not a measure of the solution above."""
 
