@@ -230,6 +230,13 @@ UNITS.update({
     "profile_rms_difference_reason": TEXT,
     "dimensionless_discharge_error": DIMENSIONLESS, "mass_flow_limit_band": "deg", "transition_angle": "deg",
     "transition_range": "deg", "transition_reason": TEXT, "transition_differences": TEXT, "converging_height": "m",
+    # Jenike's chart beside the radial field (hopper.crosscheck.theory.mass_flow_limit)
+    "chart_limit": "deg", "chart_limit_error": "deg", "chart_limit_sources": TEXT, "chart_limit_reason": TEXT,
+    # a point as an ensemble of fill seeds (hopper.crosscheck.ensemble)
+    "seeds": DIMENSIONLESS, "members": TEXT, "members_with_flow_pattern": DIMENSIONLESS,
+    "seed_flow_patterns": TEXT, "index_block_error": DIMENSIONLESS, "index_seed_scatter": DIMENSIONLESS,
+    "dimensionless_discharge_block_error": DIMENSIONLESS, "dimensionless_discharge_seed_scatter": DIMENSIONLESS,
+    "seed_transitions": TEXT, "transition_seed_interval": "deg", "transition_seed_interval_reason": TEXT,
     # hopper bench crosscheck (hopper.bench.crosscheck.run_bench): relative errors, wall times to each target
     "targets": DIMENSIONLESS, "discharged_window": DIMENSIONLESS, "rate_relative_error": DIMENSIONLESS, "index_relative_error": DIMENSIONLESS,
     "rate_wall_time_to": "s", "index_wall_time_to": "s", "settle_wall_time": "s", "discharge_wall_time": "s",

@@ -14,16 +14,24 @@ def _deg(x: float | None, fmt: str = "+.1f") -> str:
     return "n/a" if x is None else f"{format(x, fmt)}°"
 
 
+def _value(value: float | None, error: float | None, scatter: float | None = None) -> str:
+    """'x ± error' (3 decimals), with the seeds' scatter 's s' beside it where there are several seeds."""
+    if value is None:
+        return "n/a"
+    return (f"{value:.3f}" + ("" if error is None else f" ± {error:.3f}")
+            + ("" if scatter is None else f" (s {scatter:.3f})"))
+
+
 def _points_table(s: dict, markdown: bool) -> list[str]:
     symbol = "B" if s["geometry"] == "wedge" else "d_o"
-    head = ["half-angle", "particles", "flow", "mass-flow index", f"V/√(g {symbol})", "wall time"]
+    head = ["half-angle", "particles", "seeds", "flow", "mass-flow index", f"V/√(g {symbol})", "wall time"]
     body = []
     for p in s["points"]:
-        idx = ("n/a" if p["mass_flow_index"] is None else f"{p['mass_flow_index']:.3f}"
-               + ("" if p["index_error"] is None else f" ± {p['index_error']:.3f}"))
-        v = ("n/a" if p["dimensionless_discharge"] is None else f"{p['dimensionless_discharge']:.3f}"
-             + ("" if p["dimensionless_discharge_error"] is None else f" ± {p['dimensionless_discharge_error']:.3f}"))
-        body.append([f"{p['half_angle']:g}°", str(p["particles"]), p["flow_pattern"] or "none", idx, v,
+        idx = _value(p["mass_flow_index"], p["index_error"], p["index_seed_scatter"])
+        v = _value(p["dimensionless_discharge"], p["dimensionless_discharge_error"],
+                   p["dimensionless_discharge_seed_scatter"])
+        seeds = f"{p['members_with_flow_pattern']}/{len(p['seeds'])}"
+        body.append([f"{p['half_angle']:g}°", str(p["particles"]), seeds, p["flow_pattern"] or "none", idx, v,
                      f"{p['wall_time']:.0f} s" + (f" ({p['reason']})" if p["reason"] else "")])
     if markdown:
         return (["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
@@ -73,23 +81,29 @@ def format_summary(s: dict, output: str, markdown: bool = False) -> str:
              + (f"; {th['mass_flow_limit_reason']}" if th["mass_flow_limit_reason"] else "")
              if th["mass_flow_limit"] is not None else f"none: {th['mass_flow_limit_reason']}")
     diff = s["transition_differences"]
-    transition = (f"{dem['transition_angle']:.1f}° (between {dem['transition_range'][0]:g}° and "
-                  f"{dem['transition_range'][1]:g}°)" if dem["transition_angle"] is not None
-                  else f"none: {dem['transition_reason']}")
+    interval = dem["transition_seed_interval"]
+    transition = (f"{dem['transition_angle']:.1f}° (interpolated between {dem['transition_range'][0]:g}° and "
+                  f"{dem['transition_range'][1]:g}°; "
+                  + (f"seeds {interval[0]:.1f}-{interval[1]:.1f}°)" if interval is not None
+                     else f"no seed interval: {dem['transition_seed_interval_reason']})")
+                  if dem["transition_angle"] is not None else f"none: {dem['transition_reason']}")
     lines += [f"DEM transition          {transition} (mass flow if index >= {s['mass_flow_threshold']:g})",
               f"radial-field limit      {limit}",
               f"velocity limit          " + (f"{th['velocity_limit']:.1f}° (diagnostic)" if th["velocity_limit"]
                                              is not None else f"none: {th['velocity_limit_reason']}"),
               f"Arnold-McLean           " + (f"{th['arnold_mclean']:.1f}° (closed form)" if th["arnold_mclean"]
                                              is not None else f"none: {th['arnold_mclean_reason']}"),
+              f"Jenike's chart          " + (f"{th['chart_limit']:.1f}° ± {th['chart_limit_error']:.1f}° (read from "
+                                             f"{' and '.join(th['chart_limit_sources'])})" if th["chart_limit"]
+                                             is not None else f"none: {th['chart_limit_reason']}"),
               f"field transition        {_field_transition(s, dem)}",
               f"DEM minus other criteria {_deg(diff['mass_flow_limit'])} (radial-field limit), "
-              f"{_deg(diff['velocity_limit'])} (velocity limit), {_deg(diff['arnold_mclean'])} (Arnold-McLean): "
-              "different criteria, not like with like"]
+              f"{_deg(diff['velocity_limit'])} (velocity limit), {_deg(diff['arnold_mclean'])} (Arnold-McLean), "
+              f"{_deg(diff['chart_limit'])} (Jenike's chart): different criteria, not like with like"]
     if s["without_flow_pattern"]:
-        lines.append("no flow pattern         " + ", ".join(f"{p['half_angle']:g}° ({p['status']})"
+        lines.append("no flow pattern         " + ", ".join(f"{p['half_angle']:g}° seed {p['seed']} ({p['status']})"
                                                           for p in s["without_flow_pattern"])
-                     + ": clogged, stalled or cut short, these points are left out of the transition")
+                     + ": clogged, stalled or cut short, these runs are left out of the means and the transition")
     for row in s["field_comparison"]:
         lines.append(f"like with like {row['half_angle']:>5g}°  " + _like_with_like(row))
     for model, score in s["model_errors"].items():
@@ -117,15 +131,22 @@ def format_summary(s: dict, output: str, markdown: bool = False) -> str:
 @click.option("--jobs", type=int, default=None,
               help="DEM runs in parallel processes (default: the number of cores) [-]")
 @click.option("--quick", is_flag=True,
-              help="a first look: 1500 spheres or 400 discs at the scene's half-angle and the quick calibration protocol")
+              help="a first look: 1500 spheres or 400 discs at the scene's half-angle, the quick calibration protocol "
+                   "and one fill seed")
+@click.option("--seeds", type=click.IntRange(min=1), default=None,
+              help="fill seeds per half-angle, from the scene's seed on (default 3, 1 with --quick) [-]")
+@click.option("--scheduler", default=None, metavar="ADDRESS",
+              help="run the DEM points on the Dask cluster at ADDRESS (e.g. tcp://host:8786; needs hopper[dask] "
+                   "and a file system the workers share with DIR) instead of local processes")
 @click.option("--output", "-o", "output", default="crosscheck", show_default=True, metavar="DIR",
               help="directory for points.csv, summary.json, the charts and each point (a rerun resumes there)")
 @click.option("--calibration", "calibration_file", type=click.Path(dir_okay=False), default=None,
               help="use this calibration (the JSON of `hopper dem calibrate --json`) instead of calibrating")
 @click.option("--markdown", is_flag=True, help="print the points as the README's table")
 @options.JSON
-def crosscheck(scene_file: str, half_angles: str, jobs: int | None, quick: bool, output: str,
-               calibration_file: str | None, markdown: bool, as_json: bool) -> None:
+def crosscheck(scene_file: str, half_angles: str, jobs: int | None, quick: bool, seeds: int | None,
+               scheduler: str | None, output: str, calibration_file: str | None, markdown: bool,
+               as_json: bool) -> None:
     """Theory meets DEM: calibrate the material of SCENE_FILE (φ, φ_w), run the DEM at each half-angle (the same
     outlet and fill height) and compare the flow pattern and the discharge with the radial stress field.
 
@@ -141,7 +162,7 @@ def crosscheck(scene_file: str, half_angles: str, jobs: int | None, quick: bool,
     shown = progress.SweepProgress(as_json)
     try:
         summary = run_sweep(scene_file, angles, output, jobs, quick, calibration_file, progress=shown.say,
-                            calibrator=shown.calibrate, on_point=shown.point)
+                            calibrator=shown.calibrate, on_point=shown.point, seeds=seeds, scheduler=scheduler)
     except KeyboardInterrupt:
         shown.close()
         interrupted(f"; run the same command to resume (finished points are in {output})")

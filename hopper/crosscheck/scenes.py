@@ -125,3 +125,38 @@ def at_half_angle(scene: Scene, half_angle: float, solid_fraction: float) -> Sce
         return scene_from_dict(data)
     except InvalidInput as exc:
         raise InvalidInput(f"the scene swept to {half_angle:g}° ({count} particles): {exc}") from None
+
+
+def with_seed(scene: Scene, seed: int) -> Scene:
+    """The scene filled from fill seed `seed` ([scene] seed; everything else kept)."""
+    if seed == scene.seed:
+        return scene
+    data = scene.to_dict()
+    data["scene"]["seed"] = int(seed)
+    return scene_from_dict(data)
+
+
+#: the outlet-to-particle diameter ratio below which the mean number of glass beads discharged between two clogs of a
+#: flat-bottomed 3D silo diverges: R_c = 4.94 ± 0.03 (Zuriguel, Garcimartín, Maza, Pugnaloni & Pastor 2005, Phys.
+#: Rev. E 71, 051303, as quoted in Zuriguel's review, arXiv:1412.5806 [R]: not read in the original). Thomas &
+#: Durian (2015, Phys. Rev. Lett. 114, 178001) argue for an exponential growth instead, so that clogs become rare above
+#: it but never impossible.
+CLOGGING_RATIO_3D = 4.94
+
+
+def clogging_warnings(scene: Scene) -> list[str]:
+    """What the literature says about clogging at the scene's outlet, before a sweep starts (empty if nothing):
+    discs in 2D can clog at any outlet width (Janda, Zuriguel, Garcimartín, Pugnaloni & Maza 2008, EPL 84, 44002: no
+    critical outlet size in a 2D silo, the probability of a jam falls off exponentially with the outlet [R]); a 3D
+    circular outlet below CLOGGING_RATIO_3D particle diameters clogs after a finite mean discharge. A run that clogs
+    has no flow pattern and is left out of the transition (hopper.crosscheck.points)."""
+    ratio = scene.outlet / scene.diameter
+    if scene.dim == 2:
+        return [f"the slot is {ratio:.3g} disc diameters wide: discs in a 2D silo can clog at any outlet width "
+                "(Janda et al. 2008, EPL 84, 44002), more often the steeper the walls; a run that clogs gets no flow "
+                "pattern and is left out of the transition"]
+    if ratio < CLOGGING_RATIO_3D:
+        return [f"the outlet is {ratio:.3g} particle diameters wide, below the {CLOGGING_RATIO_3D:g} at which the mean "
+                "discharge between clogs of glass beads diverges (Zuriguel et al. 2005, Phys. Rev. E 71, 051303): "
+                "most runs will clog and get no flow pattern"]
+    return []

@@ -2,15 +2,17 @@
 
 Output directory (all written atomically, so a killed sweep leaves only whole files):
 
-    sweep.json          what the sweep is (scene, options, version): a rerun with other ones is refused
+    sweep.json          what the sweep is (scene, options, seeds, version): a rerun with other ones is refused
     calibration.json    φ, φ_w, the bulk density (hopper.dem.calibrate), or the one given with --calibration
-    points/θ.json       each finished point (DEM result and record); points/θ.checkpoint.npz while it runs
-    fields/θ.csv        its time-averaged velocity and solid-fraction fields (a stagnant zone: v_vertical ≈ 0)
+    points/θ_seedS.json each finished run, half-angle θ and fill seed S (DEM result and record);
+                        points/θ_seedS.checkpoint.npz while it runs
+    fields/θ_seedS.csv  its time-averaged velocity and solid-fraction fields (a stagnant zone: v_vertical ≈ 0)
     points.csv          hopper.crosscheck.points.COLUMNS, for `hopper chart discharge --points`
     summary.json        material, theory, DEM transition, model errors, points (the command's --json)
     index.png, discharge.png, fields.png    the charts (hopper.charts.crosscheck)
 
-A rerun of the same command skips the finished points and resumes the others from their checkpoints; a point file
+Each half-angle is a small ensemble of runs from several fill seeds (hopper.crosscheck.ensemble), which go to local
+worker processes or a Dask cluster (hopper.crosscheck.executor). A rerun of the same command skips the finished runs and resumes the others from their checkpoints; a point file
 that is damaged (truncated, a key missing, a number that is not finite) is run again. A non-empty directory without
 sweep.json is not written into, nor is any output that would replace an input (the scene, --calibration).
 """
@@ -19,14 +21,13 @@ from __future__ import annotations
 import concurrent.futures as cf
 import json
 import math
-import multiprocessing
 import os
 import time
 from collections.abc import Callable, Sequence
 
 from hopper import __version__, files, validation
 from hopper.bench import machine
-from hopper.crosscheck import index, points, scenes, theory
+from hopper.crosscheck import ensemble, executor, index, points, scenes, theory
 from hopper.dem.scene import Scene, scene_from_dict
 from hopper.errors import HopperError, InvalidInput, NonFiniteResult
 from hopper.scene import load_dem_scene
@@ -131,31 +132,44 @@ def _describe(rec: dict, plane: bool) -> str:
     return f"{rec['half_angle']:g}°: {rec['particles']} particles, {flow}, {rate} ({rec['wall_time']:.0f} s)"
 
 
+#: fill seeds per point by default (hopper.crosscheck.ensemble): the full protocol, and --quick (a first look)
+DEFAULT_SEEDS = {False: 3, True: 1}
+
+
 def run_sweep(scene_file: str, half_angles: Sequence[float], output: str, jobs: int = 1, quick: bool = False,
               calibration_file: str | None = None, progress: Callable[[str], None] | None = None,
               charts: bool = True, calibrator: Callable | None = None,
-              on_point: Callable[[int, int], None] | None = None) -> dict:
-    """The sweep (module docstring); returns the summary. progress(message) tells what happens; calibrator(scene,
-    protocol) replaces hopper.dem.calibrate.calibrate (a progress bar around it); on_point(done, total) is called
-    once the finished points are known and after each point."""
+              on_point: Callable[[int, int], None] | None = None, seeds: int | None = None,
+              scheduler=None) -> dict:
+    """The sweep (module docstring); returns the summary. Every half-angle is run from `seeds` fill seeds
+    (DEFAULT_SEEDS; hopper.crosscheck.ensemble); `scheduler`: the address of a Dask cluster to run the points on
+    (hopper.crosscheck.executor), else `jobs` local processes. progress(message) tells what happens;
+    calibrator(scene, protocol) replaces hopper.dem.calibrate.calibrate (a progress bar around it); on_point(done,
+    total) is called once the finished runs are known and after each run."""
     say = progress or (lambda msg: None)
     half_angles = check_half_angles(half_angles)
     if jobs < 1:
         raise InvalidInput(f"--jobs {jobs}: need at least 1")
+    count = DEFAULT_SEEDS[quick] if seeds is None else seeds
+    if count < 1:
+        raise InvalidInput(f"--seeds {count}: need at least 1")
     base = base_scene(scene_file, quick)
     check_output_directory(output, [scene_file, calibration_file])
+    fill_seeds = ensemble.seeds(base.seed, count)
     given = load_calibration(calibration_file) if calibration_file else None
-    identity = {"scene": base.to_dict(), "quick": quick,
+    identity = {"scene": base.to_dict(), "quick": quick, "seeds": fill_seeds,
                 "calibration": None if given is None else {k: given[k] for k in CALIBRATION_KEYS}}
     manifest = os.path.join(output, "sweep.json")
     if os.path.exists(manifest):
         if _read_json(manifest, "sweep").get("identity") != _plain(identity):
             raise InvalidInput(f"--output {output!r} holds a sweep of another scene or other options (or another "
-                               "--calibration); use another directory (or remove it)")
+                               "--calibration or --seeds); use another directory (or remove it)")
     else:
         os.makedirs(output, exist_ok=True)
         _write_json(manifest, {"identity": identity, "version": __version__}, "sweep.json")
     _make_folders(output)
+    for warning in scenes.clogging_warnings(base):
+        say(f"crosscheck: warning: {warning}")
     cal_path = os.path.join(output, "calibration.json")
     if os.path.exists(cal_path):
         calibration = load_calibration(cal_path)
@@ -165,69 +179,71 @@ def run_sweep(scene_file: str, half_angles: Sequence[float], output: str, jobs: 
             "the calibration of the scene's material (the material cannot be swept)")
         _write_json(cal_path, calibration, "calibration.json")
     threshold = base.measure["mass_flow_threshold"]
-    swept = {t: scenes.at_half_angle(base, t, calibration["solid_fraction"]) for t in half_angles}
-    records: dict[float, dict] = {}
-    for t, sc in swept.items():
-        saved = _saved_record(_point_file(output, t), sc, say)
+    runs = [(t, s) for t in half_angles for s in fill_seeds]
+    swept = {(t, s): scenes.with_seed(scenes.at_half_angle(base, t, calibration["solid_fraction"]), s)
+             for t, s in runs}
+    records: dict[tuple[float, int], dict] = {}
+    for run in runs:
+        saved = _saved_record(_point_file(output, *run), swept[run], say)
         if saved is not None:
-            records[t] = saved
-    pending = [t for t in half_angles if t not in records]
+            records[run] = {**saved, "seed": run[1]}
+    pending = [run for run in runs if run not in records]
     plane = base.dim == 2
-    say(f"crosscheck: {len(half_angles)} half-angles, {len(records)} done before, {len(pending)} to run "
-        f"({min(jobs, max(len(pending), 1))} at a time)")
+    say(f"crosscheck: {len(half_angles)} half-angles × {count} seeds, {len(records)} runs done before, "
+        f"{len(pending)} to run " + (f"on the Dask cluster at {scheduler}" if scheduler is not None else
+                                     f"({min(jobs, max(len(pending), 1))} at a time)"))
     start = time.perf_counter()
-    count = on_point or (lambda done, total: None)
-    count(len(records), len(half_angles))
+    tell = on_point or (lambda done, total: None)
+    tell(len(records), len(runs))
 
-    def failed(t: float, exc: HopperError) -> None:
-        records[t] = points.failed_record(swept[t], str(exc))
-        say(f"crosscheck: [{len(records)}/{len(half_angles)}] {t:g}°: the DEM run failed: {exc} (not kept: a rerun "
+    def label(run: tuple[float, int]) -> str:
+        return f"{run[0]:g}° seed {run[1]}" if count > 1 else f"{run[0]:g}°"
+
+    def failed(run: tuple[float, int], exc: HopperError) -> None:
+        records[run] = {**points.failed_record(swept[run], str(exc)), "seed": run[1]}
+        say(f"crosscheck: [{len(records)}/{len(runs)}] {label(run)}: the DEM run failed: {exc} (not kept: a rerun "
             "tries it again)")
-        count(len(records), len(half_angles))
+        tell(len(records), len(runs))
 
-    def finished(t: float, out: dict) -> None:
-        sc = swept[t]
-        rec = points.record(sc, out["dem"], threshold)
+    def finished(run: tuple[float, int], out: dict) -> None:
+        sc = swept[run]
+        rec = {**points.record(sc, out["dem"], threshold), "seed": run[1]}
         if out["fields_csv"] is not None:
-            files.write_text(_fields_file(output, t), out["fields_csv"], "fields")
-        _write_json(_point_file(output, t),
-                    {"scene": sc.to_dict(), "record": rec, "dem": out["dem"]}, "point")
-        checkpoint = _checkpoint(output, t)
+            files.write_text(_fields_file(output, *run), out["fields_csv"], "fields")
+        _write_json(_point_file(output, *run), {"scene": sc.to_dict(), "record": rec, "dem": out["dem"]}, "point")
+        checkpoint = _checkpoint(output, *run)
         if os.path.exists(checkpoint):
             os.remove(checkpoint)
-        records[t] = rec
-        say(f"crosscheck: [{len(records)}/{len(half_angles)}] {_describe(rec, plane)}"
+        records[run] = rec
+        say(f"crosscheck: [{len(records)}/{len(runs)}] {_describe(rec, plane)}" + (f", seed {run[1]}" if count > 1
+                                                                                   else "")
             + (f"; {out['note']}" if out.get("note") else ""))
-        count(len(records), len(half_angles))
+        tell(len(records), len(runs))
 
-    if jobs == 1 or len(pending) <= 1:
-        for t in pending:
+    if scheduler is None and (jobs == 1 or len(pending) <= 1):
+        for run in pending:
             try:
-                out = points.run_point(swept[t].to_dict(), _checkpoint(output, t))
+                out = points.run_point(swept[run].to_dict(), _checkpoint(output, *run))
             except HopperError as exc:
-                failed(t, exc)
+                failed(run, exc)
                 continue
-            finished(t, out)
-    else:
-        context = multiprocessing.get_context("spawn")
-        with cf.ProcessPoolExecutor(max_workers=min(jobs, len(pending)), mp_context=context,
-                                    initializer=points.exit_with_parent, initargs=(os.getpid(),)) as pool:
-            futures = {pool.submit(points.run_point, swept[t].to_dict(), _checkpoint(output, t)): t for t in pending}
-            try:
-                for future in cf.as_completed(futures):
-                    try:
-                        out = future.result()
-                    except HopperError as exc:
-                        failed(futures[future], exc)
-                        continue
-                    finished(futures[future], out)
-            except BaseException:
-                pool.shutdown(wait=True, cancel_futures=True)
-                raise
-    fields = {t: _read_fields(output, t, say) for t in half_angles}
-    for t in half_angles:  # from the fields written, so that a resumed or older point has its profile too
-        records[t] = {**records[t], "velocity_profile": points.velocity_profile(swept[t], fields[t])}
-    summary = summarise(base, calibration, [records[t] for t in half_angles], threshold, quick)
+            finished(run, out)
+    elif pending:
+        with executor.pool_for(jobs, len(pending), scheduler) as pool:
+            futures = {pool.submit(points.run_point, swept[run].to_dict(), _checkpoint(output, *run)): run
+                       for run in pending}
+            for future in cf.as_completed(futures):
+                try:
+                    out = future.result()
+                except HopperError as exc:
+                    failed(futures[future], exc)
+                    continue
+                finished(futures[future], out)
+    fields = {run: _read_fields(output, *run, say) for run in runs}
+    for run in runs:  # from the fields written, so that a resumed or older run has its profile too
+        records[run] = {**records[run], "velocity_profile": points.velocity_profile(swept[run], fields[run])}
+    ensemble_points = [ensemble.point([records[(t, s)] for s in fill_seeds], threshold) for t in half_angles]
+    summary = summarise(base, calibration, ensemble_points, threshold, quick)
     summary.update(wall_time=time.perf_counter() - start, **machine())
     check_finite(summary)  # before points.csv and summary.json are written from it
     files.write_text(os.path.join(output, "points.csv"), points.points_csv(summary["points"]), "points.csv")
@@ -239,7 +255,7 @@ def run_sweep(scene_file: str, half_angles: Sequence[float], output: str, jobs: 
         save_figure(index_figure(summary), os.path.join(output, "index.png"))
         save_figure(discharge_figure(summary), os.path.join(output, "discharge.png"))
         save_figure(profiles_figure(summary), os.path.join(output, "profiles.png"))
-        drawn = {t: f for t, f in fields.items() if f is not None}
+        drawn = {t: fields[(t, fill_seeds[0])] for t in half_angles if fields[(t, fill_seeds[0])] is not None}
         if drawn:
             save_figure(fields_figure(summary, drawn), os.path.join(output, "fields.png"))
     return summary
@@ -306,24 +322,29 @@ def check_finite(data) -> None:
             check_finite(value)
 
 
-def _checkpoint(output: str, half_angle: float) -> str:
-    return os.path.join(output, "points", f"{_key(half_angle)}.checkpoint.npz")
+def _run_key(half_angle: float, seed: int) -> str:
+    """The file name of one run (a half-angle and a fill seed): 'θ_seedS'."""
+    return f"{_key(half_angle)}_seed{seed}"
 
 
-def _point_file(output: str, half_angle: float) -> str:
-    return os.path.join(output, "points", f"{_key(half_angle)}.json")
+def _checkpoint(output: str, half_angle: float, seed: int) -> str:
+    return os.path.join(output, "points", f"{_run_key(half_angle, seed)}.checkpoint.npz")
 
 
-def _fields_file(output: str, half_angle: float) -> str:
-    return os.path.join(output, "fields", f"{_key(half_angle)}.csv")
+def _point_file(output: str, half_angle: float, seed: int) -> str:
+    return os.path.join(output, "points", f"{_run_key(half_angle, seed)}.json")
 
 
-def _read_fields(output: str, half_angle: float, say: Callable[[str], None]) -> dict | None:
+def _fields_file(output: str, half_angle: float, seed: int) -> str:
+    return os.path.join(output, "fields", f"{_run_key(half_angle, seed)}.csv")
+
+
+def _read_fields(output: str, half_angle: float, seed: int, say: Callable[[str], None]) -> dict | None:
     """The velocity fields a point wrote (fields/θ.csv, hopper.dem.measure.read_fields_csv), or None without them;
     a damaged file is said and left out (the point keeps its numbers, without a velocity profile)."""
     from hopper.dem.measure import read_fields_csv
 
-    path = _fields_file(output, half_angle)
+    path = _fields_file(output, half_angle, seed)
     if not os.path.exists(path):
         return None
     try:
@@ -341,16 +362,17 @@ def _plain(data: dict) -> dict:
 
 
 def summarise(base: Scene, calibration: dict, records: list[dict], threshold: float, quick: bool) -> dict:
-    """The sweep's numbers: material, theory, DEM transition and its differences from the theory's limit (and from
-    the velocity limit and Arnold-McLean's closed form), the error of each discharge model against the DEM points in
-    mass flow, and the points."""
+    """The sweep's numbers: material, theory, DEM transition (with the seeds' interval) and its differences from the
+    theory's limit (and from the velocity limit and Arnold-McLean's closed form), the error of each discharge model
+    against the DEM points in mass flow, and the points (`records`: hopper.crosscheck.ensemble.point, one per
+    half-angle)."""
     geometry = "cone" if base.dim == 3 else "wedge"
     phi, phi_e = calibration["phi"], calibration["phi_error"]
     phi_w, phi_w_e = calibration["phi_w"], calibration["phi_w_error"]
     limit = theory.mass_flow_limit(geometry, phi, phi_e, phi_w, phi_w_e)
-    dem = index.transition([r["half_angle"] for r in records], [r["mass_flow_index"] for r in records], threshold)
+    dem = ensemble.transition(records, threshold)
     differences = {}
-    for key in ("mass_flow_limit", "velocity_limit", "arnold_mclean"):
+    for key in ("mass_flow_limit", "velocity_limit", "arnold_mclean", "chart_limit"):
         known = dem["transition_angle"] is not None and limit[key] is not None
         differences[key] = dem["transition_angle"] - limit[key] if known else None
         differences[f"{key}_reason"] = "" if known else (
@@ -372,9 +394,11 @@ def summarise(base: Scene, calibration: dict, records: list[dict], threshold: fl
         "dem_transition": dem,
         "transition_differences": differences,
         "model_errors": theory.model_errors(records, geometry, phi, phi_w, base.outlet, base.diameter),
-        "without_flow_pattern": [{"half_angle": r["half_angle"], "status": r["status"],
-                                  "flow_pattern_reason": r.get("flow_pattern_reason") or r["reason"]}
-                                 for r in records if r["flow_pattern"] not in (index.MASS, index.FUNNEL)],
+        "seeds": records[0]["seeds"],
+        "without_flow_pattern": [{"half_angle": m["half_angle"], "seed": m["seed"], "status": m["status"],
+                                  "flow_pattern_reason": m.get("flow_pattern_reason") or m["reason"]}
+                                 for r in records for m in r["members"]
+                                 if m["flow_pattern"] not in (index.MASS, index.FUNNEL)],
         "field_transition": theory.field_transition([r["half_angle"] for r in records], geometry, phi, phi_w,
                                                     base.outlet, base.height, base.measure["band"], threshold),
         "field_comparison": theory.field_comparison(records, geometry, phi, phi_w, base.outlet, base.height,

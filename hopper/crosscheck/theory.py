@@ -5,7 +5,10 @@ Cone: the mass-flow limit is the existence limit of the radial field (hopper.str
 is the range of the limit over the centre and the four corners (φ ± σ_φ, φ_w ± σ_φw) of the calibration's
 one-standard-error box (a bound where the limit is monotonic in each angle, as it is for φ ≳ 28°). The velocity limit, where the field's
 velocity profile first vanishes inside the hopper, is reported beside it as a diagnostic. Wedge: the radial field
-gives no plane-flow limit (hopper.stress.limits.plane_flow_limit says why); the DEM transition is then the estimate.
+gives no plane-flow limit (hopper.stress.limits.plane_flow_limit says why). For both geometries Jenike's own
+boundary line, read off his charts (hopper.stress.jenike_chart: the charts of φ = 25°–60°), is given beside it with
+its reading and interpolation error and the figures it was read from: the published plane-flow boundary the DEM of a
+wedge is compared with.
 """
 from __future__ import annotations
 
@@ -18,13 +21,23 @@ from hopper.flow.discharge import dimensionless
 
 def mass_flow_limit(geometry: str, phi: float, phi_error: float, phi_w: float, phi_w_error: float) -> dict:
     """mass_flow_limit (deg or None), mass_flow_limit_band ([lo, hi] or None), mass_flow_limit_reason,
-    velocity_limit (deg or None) with velocity_limit_reason, and for a cone Arnold & McLean's closed form
-    (arnold_mclean, deg or None, with arnold_mclean_reason)."""
+    velocity_limit (deg or None) with velocity_limit_reason, for a cone Arnold & McLean's closed form
+    (arnold_mclean, deg or None, with arnold_mclean_reason), and Jenike's chart (chart_limit with chart_limit_error,
+    deg, and chart_limit_sources, the figures; or None with chart_limit_reason)."""
+    from hopper.stress.jenike_chart import chart_limit
     from hopper.stress.limits import arnold_mclean_limit, critical_half_angle, velocity_limit
 
     out: dict = {"mass_flow_limit": None, "mass_flow_limit_band": None, "mass_flow_limit_reason": "",
                  "velocity_limit": None, "velocity_limit_reason": "", "arnold_mclean": None,
-                 "arnold_mclean_reason": "a closed form for cones only" if geometry == "wedge" else ""}
+                 "arnold_mclean_reason": "a closed form for cones only" if geometry == "wedge" else "",
+                 "chart_limit": None, "chart_limit_error": None, "chart_limit_sources": None,
+                 "chart_limit_reason": ""}
+    try:
+        chart = chart_limit(phi, phi_w, geometry)
+        out.update(chart_limit=chart.critical_half_angle, chart_limit_error=chart.error,
+                   chart_limit_sources=list(chart.sources), chart_limit_reason=chart.method)
+    except HopperError as exc:
+        out["chart_limit_reason"] = str(exc)
     if geometry == "cone":
         try:
             out["arnold_mclean"] = arnold_mclean_limit(phi, phi_w)

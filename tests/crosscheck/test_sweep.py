@@ -7,7 +7,7 @@ import pytest
 from click.testing import CliRunner
 
 from hopper.cli import main
-from hopper.crosscheck import scenes, sweep
+from hopper.crosscheck import ensemble, scenes, sweep
 from hopper.dem.simulate import Simulation
 from hopper.errors import InvalidInput
 from hopper.flow.measured import read_points
@@ -68,8 +68,8 @@ def test_tiny_sweep_writes_every_output(tiny):
                  "fields.png", "profiles.png"):
         assert (out / name).stat().st_size > 0, name
     for t in ("15", "35"):
-        assert (out / "points" / f"{t}.json").exists() and (out / "fields" / f"{t}.csv").exists()
-        assert not (out / "points" / f"{t}.checkpoint.npz").exists()
+        assert (out / "points" / f"{t}_seed1.json").exists() and (out / "fields" / f"{t}_seed1.csv").exists()
+        assert not (out / "points" / f"{t}_seed1.checkpoint.npz").exists()
     assert json.loads((out / "summary.json").read_text()) == json.loads(json.dumps(summary))
     m = summary["material"]
     assert 0 < m["phi_w"] < m["phi"] < 45 and m["phi_error"] > 0
@@ -85,15 +85,22 @@ def test_tiny_sweep_writes_every_output(tiny):
     assert [b.half_angle_deg for b in back] == ANGLES
 
 
+def _timeless(data):
+    """`data` without its wall times (nested dicts and lists)."""
+    if isinstance(data, dict):
+        return {k: _timeless(v) for k, v in data.items() if k != "wall_time"}
+    return [_timeless(v) for v in data] if isinstance(data, list) else data
+
+
 def _killed_at_35(out, tmp_path, state_of: float) -> tuple[pathlib.Path, pathlib.Path]:
     """A copy of the finished sweep whose 35° point was killed mid-run: its result gone, and in its place a
     checkpoint of the scene swept to `state_of` degrees a few thousand steps in. Returns (copy, checkpoint)."""
     copy = tmp_path / "out"
     shutil.copytree(out, copy)
-    (copy / "points" / "35.json").unlink()
+    (copy / "points" / "35_seed1.json").unlink()
     calibration = json.loads((copy / "calibration.json").read_text())
     scene = scenes.at_half_angle(sweep.base_scene(SCENE, True), state_of, calibration["solid_fraction"])
-    checkpoint = copy / "points" / "35.checkpoint.npz"
+    checkpoint = copy / "points" / "35_seed1.checkpoint.npz"
     assert Simulation(scene).run(checkpoint=str(checkpoint), stop_after_steps=3000) is None
     assert checkpoint.exists()
     return copy, checkpoint
@@ -112,8 +119,7 @@ def test_a_killed_sweep_resumes_to_the_same_points(tiny, tmp_path, monkeypatch):
     again = sweep.run_sweep(SCENE, ANGLES, str(copy), jobs=1, quick=True, calibration_file=CALIBRATION)
     assert len(calls) == 1 and not checkpoint.exists()
     assert (copy / "points.csv").read_text() == (out / "points.csv").read_text()
-    timeless = lambda pts: [{k: v for k, v in p.items() if k != "wall_time"} for p in pts]  # noqa: E731
-    assert timeless(again["points"]) == timeless(json.loads(json.dumps(summary["points"])))
+    assert _timeless(again["points"]) == _timeless(json.loads(json.dumps(summary["points"])))
 
 
 def test_without_a_calibration_file_the_sweep_calibrates_once_and_keeps_it(tiny, tmp_path, monkeypatch):
@@ -156,10 +162,10 @@ def test_cli_with_a_given_calibration(tiny, tmp_path, json_vocabulary, monkeypat
             str(out / "calibration.json"), "-o", str(tmp_path / "o")]
     r = CliRunner().invoke(main, args)
     assert r.exit_code == 0, r.output
-    assert "DEM transition" in r.stdout and "25°" in r.stdout and "1 done before" not in r.stderr
+    assert "DEM transition" in r.stdout and "25°" in r.stdout and "1 runs done before" not in r.stderr
     r = CliRunner().invoke(main, [*args, "--json"])
     assert r.exit_code == 0, r.output
-    assert "1 done before, 0 to run" in r.stderr
+    assert "1 runs done before, 0 to run" in r.stderr
     document = json.loads(r.stdout)
     json_vocabulary(document)
     assert document["points"][0]["half_angle"] == 25.0
@@ -224,7 +230,7 @@ def test_a_failed_point_is_kept_with_its_reason_and_the_others_stay(tiny, tmp_pa
     out, _ = tiny
     copy = tmp_path / "out"
     shutil.copytree(out, copy)
-    (copy / "points" / "35.json").unlink()
+    (copy / "points" / "35_seed1.json").unlink()
 
     def fails(*args):
         raise DemRunFailed("particles passed through the walls")
@@ -235,7 +241,7 @@ def test_a_failed_point_is_kept_with_its_reason_and_the_others_stay(tiny, tmp_pa
     assert failed["half_angle"] == 35.0 and failed["status"] == "failed" and "through the walls" in failed["reason"]
     assert failed["dimensionless_discharge"] is None and failed["flow_pattern"] == "undetermined"
     assert summary["points"][0]["dimensionless_discharge"] > 0
-    assert not (copy / "points" / "35.json").exists()  # a rerun tries it again
+    assert not (copy / "points" / "35_seed1.json").exists()  # a rerun tries it again
     assert [p.half_angle_deg for p in read_points(copy / "points.csv")] == [15.0]
 
 
@@ -247,8 +253,8 @@ def test_every_null_of_the_summary_differences_and_model_errors_has_its_reason(n
     base = sweep.base_scene(SCENE, False)
     calibration = {"phi": 30.0, "phi_error": 0.5, "phi_w": 12.0, "phi_w_error": 0.3, "solid_fraction": 0.8,
                    "bulk_density": 2000.0}
-    failed = [points.failed_record(scenes.at_half_angle(base, t, 0.8), "stopped") for t in ANGLES]
-    summary = sweep.summarise(base, calibration, failed, 0.3, False)
+    failed = [{**points.failed_record(scenes.at_half_angle(base, t, 0.8), "stopped"), "seed": 1} for t in ANGLES]
+    summary = sweep.summarise(base, calibration, [ensemble.point([r], 0.3) for r in failed], 0.3, False)
     for part in ("transition_differences", "model_errors"):
         assert nulls_without_reason(summary[part]) == [], part
     assert summary["transition_differences"]["mass_flow_limit"] is None
@@ -256,7 +262,8 @@ def test_every_null_of_the_summary_differences_and_model_errors_has_its_reason(n
     assert all(s["rms_relative_error"] is None for s in summary["model_errors"].values())
     crossing = [{**r, "mass_flow_index": i, "flow_pattern": p} for r, i, p in zip(failed, (0.6, 0.1),
                                                                                    ("mass", "funnel"))]
-    diffs = sweep.summarise(base, calibration, crossing, 0.3, False)["transition_differences"]
+    diffs = sweep.summarise(base, calibration, [ensemble.point([r], 0.3) for r in crossing], 0.3,
+                            False)["transition_differences"]
     assert diffs["arnold_mclean"] is None and "cones only" in diffs["arnold_mclean_reason"]
     assert nulls_without_reason(diffs) == []
 
@@ -285,16 +292,17 @@ def test_a_damaged_point_file_is_run_again_with_a_note(tiny, tmp_path, monkeypat
     copy = tmp_path / "out"
     shutil.copytree(out, copy)
     shutil.copytree(out / "points", copy / "saved")
-    point = copy / "points" / "15.json"
+    point = copy / "points" / "15_seed1.json"
     point.write_text(damage(point.read_text()))
     calls = _rerun_saved(monkeypatch, copy)
     said = []
     summary = sweep.run_sweep(SCENE, ANGLES, str(copy), jobs=1, quick=True, charts=False, progress=said.append,
                               calibration_file=CALIBRATION)
-    assert calls == ["15"] and any("15.json" in line and "run again" in line for line in said), said
+    assert calls == ["15_seed1"] and any("15_seed1.json" in line and "run again" in line for line in said), said
     assert (copy / "points.csv").read_text() == (out / "points.csv").read_text()
     saved = json.loads(point.read_text())["record"]  # the summary adds the profile from the point's fields
-    assert {**saved, "velocity_profile": summary["points"][0]["velocity_profile"]} == summary["points"][0]
+    member = summary["points"][0]["members"][0]
+    assert {**saved, "velocity_profile": member["velocity_profile"]} == member
 
 
 def test_a_nan_in_the_summary_is_refused_before_anything_is_written(tiny, tmp_path, monkeypatch):
@@ -384,24 +392,25 @@ def test_the_summary_names_the_points_without_a_flow_pattern_and_compares_none_o
     base = sweep.base_scene(SCENE, False)
     calibration = {"phi": 30.0, "phi_error": 0.5, "phi_w": 12.0, "phi_w_error": 0.3, "solid_fraction": 0.8,
                    "bulk_density": 2000.0}
-    failed = [points.failed_record(scenes.at_half_angle(base, t, 0.8), "stopped") for t in ANGLES]
+    failed = [{**points.failed_record(scenes.at_half_angle(base, t, 0.8), "stopped"), "seed": 1} for t in ANGLES]
     clogged = {**failed[1], "flow_pattern": None, "status": "clogged", "flow_pattern_reason": "clogged: arch"}
-    summary = sweep.summarise(base, calibration, [failed[0], clogged], 0.3, False)
+    summary = sweep.summarise(base, calibration, [ensemble.point([r], 0.3) for r in (failed[0], clogged)], 0.3, False)
     assert [(p["half_angle"], p["status"]) for p in summary["without_flow_pattern"]] == [(15.0, "failed"),
                                                                                         (35.0, "clogged")]
+    assert summary["points"][1]["flow_pattern"] is None and summary["points"][0]["flow_pattern"] == "undetermined"
     assert summary["field_comparison"] == []
     text = format_summary({**summary, "wall_time": 1.0, "machine": "this machine", "date": "today"}, "out")
-    assert "35° (clogged)" in text and "left out of the transition" in text
+    assert "35° seed 1 (clogged)" in text and "left out of the means and the transition" in text
 
 
 def test_a_damaged_fields_file_leaves_the_point_without_a_profile_and_says_so(tiny, tmp_path):
     out, summary = tiny
     copy = tmp_path / "out"
     shutil.copytree(out, copy)
-    (copy / "fields" / "15.csv").write_text("r_m,h_m,solid_fraction\n0.1,oops\n")
+    (copy / "fields" / "15_seed1.csv").write_text("r_m,h_m,solid_fraction\n0.1,oops\n")
     said = []
     again = sweep.run_sweep(SCENE, ANGLES, str(copy), jobs=1, quick=True, charts=False,
                             calibration_file=CALIBRATION, progress=said.append)
     assert again["points"][0]["velocity_profile"] is None and again["points"][1]["velocity_profile"] is not None
-    assert any("15.csv" in line and "damaged" in line for line in said), said
+    assert any("15_seed1.csv" in line and "damaged" in line for line in said), said
     assert again["points"][0]["mass_flow_index"] == summary["points"][0]["mass_flow_index"]
