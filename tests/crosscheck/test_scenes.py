@@ -79,3 +79,25 @@ def test_a_scene_too_big_at_a_wide_angle_names_the_angle():
 def test_half_angle_out_of_range(angle):
     with pytest.raises(InvalidInput, match="between 0 and 90"):
         scenes.at_half_angle(CONE, angle, 0.6)
+
+
+def test_a_sweep_warns_of_clogging_where_the_literature_says_it_happens():
+    """2D discs: at any slot width (Janda et al. 2008); 3D: below D/d = 4.94 (Zuriguel et al. 2005), not above."""
+    wedge = load_scene(str(EXAMPLES / "crosscheck-wedge.toml"))
+    (text,) = scenes.clogging_warnings(wedge)
+    assert "8 disc diameters" in text and "Janda" in text
+    cone = load_scene(str(EXAMPLES / "crosscheck-cone.toml"))
+    assert cone.outlet / cone.diameter == pytest.approx(8.0) and scenes.clogging_warnings(cone) == []
+    data = cone.to_dict()
+    data["hopper"]["outlet"] = 4.5 * cone.diameter
+    data["particles"]["count"] = 500  # what the narrower hopper holds
+    (narrow,) = scenes.clogging_warnings(scene_from_dict(data))
+    assert "4.5 particle diameters" in narrow and "Zuriguel" in narrow
+
+
+def test_another_seed_changes_the_fill_and_nothing_else():
+    cone = load_scene(str(EXAMPLES / "crosscheck-cone.toml"))
+    assert scenes.with_seed(cone, cone.seed) is cone
+    other = scenes.with_seed(cone, cone.seed + 1)
+    assert other.seed == cone.seed + 1
+    assert {**other.to_dict(), "scene": None} == {**cone.to_dict(), "scene": None}

@@ -7,7 +7,7 @@ import pytest
 from click.testing import CliRunner
 
 from hopper.cli import main
-from hopper.crosscheck import ensemble, scenes, sweep
+from hopper.crosscheck import ensemble, points, scenes, sweep
 from hopper.dem.simulate import Simulation
 from hopper.errors import InvalidInput
 from hopper.flow.measured import read_points
@@ -248,7 +248,7 @@ def test_a_failed_point_is_kept_with_its_reason_and_the_others_stay(tiny, tmp_pa
 def test_every_null_of_the_summary_differences_and_model_errors_has_its_reason(nulls_without_reason):
     """No DEM transition (every point failed) and no point to score: each difference and each model error is null
     with its reason; a wedge has no Arnold-McLean form, and that is the reason where the DEM gives a transition."""
-    from hopper.crosscheck import points
+
 
     base = sweep.base_scene(SCENE, False)
     calibration = {"phi": 30.0, "phi_error": 0.5, "phi_w": 12.0, "phi_w_error": 0.3, "solid_fraction": 0.8,
@@ -387,7 +387,7 @@ def test_the_summary_names_the_points_without_a_flow_pattern_and_compares_none_o
     """A clogged point (and a failed one) carry no flow pattern: the summary lists them with their status, the text
     says they are left out of the transition, and no like-with-like row is made for them."""
     from hopper.cli.crosscheck import format_summary
-    from hopper.crosscheck import points
+
 
     base = sweep.base_scene(SCENE, False)
     calibration = {"phi": 30.0, "phi_error": 0.5, "phi_w": 12.0, "phi_w_error": 0.3, "solid_fraction": 0.8,
@@ -414,3 +414,25 @@ def test_a_damaged_fields_file_leaves_the_point_without_a_profile_and_says_so(ti
     assert again["points"][0]["velocity_profile"] is None and again["points"][1]["velocity_profile"] is not None
     assert any("15_seed1.csv" in line and "damaged" in line for line in said), said
     assert again["points"][0]["mass_flow_index"] == summary["points"][0]["mass_flow_index"]
+
+
+def test_a_wedge_sweep_puts_the_dem_beside_jenike_s_plane_flow_chart():
+    """Inside the charts (φ = 40°, φ_w = 20°) the summary reads Jenike's plane-flow boundary with its error and
+    figures, and the DEM's transition minus it; outside them (φ = 17°) the chart's reason."""
+    from hopper.stress.jenike_chart import chart_limit
+
+    base = sweep.base_scene(SCENE, False)
+    calibration = {"phi": 40.0, "phi_error": 0.5, "phi_w": 20.0, "phi_w_error": 0.3, "solid_fraction": 0.8,
+                   "bulk_density": 2000.0}
+    rows = [{**points.failed_record(scenes.at_half_angle(base, t, 0.8), "stopped"), "seed": 1, "flow_pattern": p,
+             "mass_flow_index": i} for t, i, p in ((15.0, 0.6, "mass"), (35.0, 0.1, "funnel"))]
+    summary = sweep.summarise(base, calibration, [ensemble.point([r], 0.3) for r in rows], 0.3, False)
+    chart = chart_limit(40.0, 20.0, "wedge")
+    th = summary["theory"]
+    assert th["chart_limit"] == chart.critical_half_angle and th["chart_limit_error"] == chart.error > 0
+    assert th["chart_limit_sources"] and all("Fig. 10." in s for s in th["chart_limit_sources"])
+    dem = summary["dem_transition"]["transition_angle"]
+    assert summary["transition_differences"]["chart_limit"] == pytest.approx(dem - chart.critical_half_angle)
+    low = sweep.summarise(base, {**calibration, "phi": 17.0, "phi_w": 15.0},
+                          [ensemble.point([r], 0.3) for r in rows], 0.3, False)
+    assert low["theory"]["chart_limit"] is None and "φ = 17°" in low["theory"]["chart_limit_reason"]
