@@ -53,6 +53,14 @@ def parse_range(name: str, text: str) -> list[float]:
     return values
 
 
+def parse_list(name: str, text: str) -> list[float]:
+    """Values of a comma-separated list whose items are numbers or start:stop:step ranges (parse_range), in order."""
+    items = [item.strip() for item in str(text).split(",")]
+    if not all(items):
+        raise InvalidInput(f"{name} = {text!r}: an empty item in the list")
+    return [value for item in items for value in parse_range(name, item)]
+
+
 LABEL_DIGITS = 12
 """Significant digits of a range value as a table prints it (Markdown row and column labels): the values of a range
 are rounded to 12 decimals, so two values a step apart must differ within 12 significant digits to be two rows."""

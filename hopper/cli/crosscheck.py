@@ -33,12 +33,7 @@ def _points_table(s: dict, markdown: bool) -> list[str]:
         seeds = f"{p['members_with_flow_pattern']}/{len(p['seeds'])}"
         body.append([f"{p['half_angle']:g}°", str(p["particles"]), seeds, p["flow_pattern"] or "none", idx, v,
                      f"{p['wall_time']:.0f} s" + (f" ({p['reason']})" if p["reason"] else "")])
-    if markdown:
-        return (["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-                + ["| " + " | ".join(row) + " |" for row in body])
-    widths = [max(len(h), *(len(row[i]) for row in body)) for i, h in enumerate(head)]
-    return (["  ".join(h.rjust(w) for h, w in zip(head, widths)) + "  (DEM points)"]
-            + ["  ".join(c.rjust(w) for c, w in zip(row, widths)) for row in body])
+    return _table(head, body, markdown)
 
 
 def _field_transition(s: dict, dem: dict) -> str:
@@ -124,10 +119,57 @@ def format_summary(s: dict, output: str, markdown: bool = False) -> str:
     return "\n".join(lines)
 
 
+def format_outlet_summary(s: dict, output: str, markdown: bool = False) -> str:
+    """The sweep over outlets for people: the points as a table, and per half-angle Beverloo's C_∞ and k fitted to
+    them beside each continuum model's limit (hopper.crosscheck.outlets)."""
+    m = s["material"]
+    symbol = "B" if s["geometry"] == "wedge" else "D"
+    head = ["half-angle", f"{symbol}/d", "particles", "seeds", "flow", "mass-flow index", f"V/√(g {symbol})",
+            "wall time"]
+    body = [[f"{p['half_angle']:g}°", f"{p['outlet_ratio']:g}", str(p["particles"]),
+             f"{p['members_with_flow_pattern']}/{len(p['seeds'])}", p["flow_pattern"] or "none",
+             _value(p["mass_flow_index"], p["index_error"], p["index_seed_scatter"]),
+             _value(p["dimensionless_discharge"], p["dimensionless_discharge_error"],
+                    p["dimensionless_discharge_seed_scatter"]), f"{p['wall_time']:.0f} s"] for p in s["points"]]
+    lines = [f"material (calibrated)   φ = {m['phi']:.2f} ± {m['phi_error']:.2f}°, φ_w = {m['phi_w']:.2f} ± "
+             f"{m['phi_w_error']:.2f}°; DEM points (not measurements), {s['fit_form']}", ""]
+    lines += _table(head, body, markdown) + [""]
+    for f in s["fits"]:
+        if f["c_infinity"] is None:
+            lines.append(f"{f['half_angle']:g}°: no fit: {f['fit_reason']}")
+            continue
+        models = ", ".join(f"{name} {v['value']:.3f} ({100 * v['relative_difference']:+.0f} %)"
+                           if v["value"] is not None else f"{name} n/a" for name, v in f["continuum_limits"].items())
+        lines.append(f"{f['half_angle']:g}° ({'/'.join(f['flow_patterns'])} flow): C_∞ = {f['c_infinity']:.3f} ± "
+                     f"{f['c_infinity_error']:.3f}, k = {f['beverloo_k']:.2f} ± {f['beverloo_k_error']:.2f} "
+                     f"(χ²/dof {f['reduced_chi_squared']:.2g}, {f['points_fitted']} points); the models as D/d → ∞: "
+                     f"{models}")
+    lines.append(f"wrote {os.path.join(output, 'points.csv')} and summary.json (this invocation: "
+                 f"{s['wall_time']:.0f} s); measured on {s['machine']}, {s['date']}")
+    if markdown:
+        lines = [("* " + line if line and not line.startswith("|") else line) for line in lines]
+    return "\n".join(lines)
+
+
+def _table(head: list[str], body: list[list[str]], markdown: bool) -> list[str]:
+    """A Markdown table, or columns aligned for a terminal (DEM points)."""
+    if markdown:
+        return (["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+                + ["| " + " | ".join(row) + " |" for row in body])
+    widths = [max(len(h), *(len(row[i]) for row in body)) for i, h in enumerate(head)]
+    return (["  ".join(h.rjust(w) for h, w in zip(head, widths)) + "  (DEM points)"]
+            + ["  ".join(c.rjust(w) for c, w in zip(row, widths)) for row in body])
+
+
 @main.command("crosscheck")
 @click.argument("scene_file", type=click.Path(dir_okay=False))
 @click.option("--half-angles", "half_angles", required=True, metavar="START:STOP:STEP",
-              help="hopper half-angles to sweep: a number or start:stop:step, stop included [deg]")
+              help="hopper half-angles to sweep: numbers or start:stop:step ranges (stop included), comma-separated "
+                   "[deg]")
+@click.option("--outlets", default=None, metavar="R1,R2,...",
+              help="sweep the outlet size instead, at each half-angle: outlet diameters (slot widths) in particle "
+                   "diameters, at least 3, e.g. 6,8,12,16,24; converging and fill heights kept in outlet diameters, "
+                   "and Beverloo's C and k fitted per half-angle [-]")
 @click.option("--jobs", type=int, default=None,
               help="DEM runs in parallel processes (default: the number of cores) [-]")
 @click.option("--quick", is_flag=True,
@@ -144,8 +186,8 @@ def format_summary(s: dict, output: str, markdown: bool = False) -> str:
               help="use this calibration (the JSON of `hopper dem calibrate --json`) instead of calibrating")
 @click.option("--markdown", is_flag=True, help="print the points as the README's table")
 @options.JSON
-def crosscheck(scene_file: str, half_angles: str, jobs: int | None, quick: bool, seeds: int | None,
-               scheduler: str | None, output: str, calibration_file: str | None, markdown: bool,
+def crosscheck(scene_file: str, half_angles: str, outlets: str | None, jobs: int | None, quick: bool,
+               seeds: int | None, scheduler: str | None, output: str, calibration_file: str | None, markdown: bool,
                as_json: bool) -> None:
     """Theory meets DEM: calibrate the material of SCENE_FILE (φ, φ_w), run the DEM at each half-angle (the same
     outlet and fill height) and compare the flow pattern and the discharge with the radial stress field.
@@ -153,21 +195,27 @@ def crosscheck(scene_file: str, half_angles: str, jobs: int | None, quick: bool,
     DEM points are DEM results, not measurements. Exit status: 0 done; 2 bad input; 130 interrupted (rerun the same
     command to resume: finished points are kept, running ones resume from their checkpoints)."""
     from hopper.cli import progress
+    from hopper.crosscheck.outlets import run_outlet_sweep
     from hopper.crosscheck.sweep import run_sweep
-    from hopper.tables import parse_range
+    from hopper.tables import parse_list
 
-    angles = parse_range("--half-angles", half_angles)
+    angles = parse_list("--half-angles", half_angles)
+    ratios = None if outlets is None else parse_list("--outlets", outlets)
     if jobs is None:
         jobs = os.cpu_count() or 1
     shown = progress.SweepProgress(as_json)
+    common = dict(jobs=jobs, quick=quick, calibration_file=calibration_file, progress=shown.say,
+                  calibrator=shown.calibrate, on_point=shown.point, seeds=seeds, scheduler=scheduler)
     try:
-        summary = run_sweep(scene_file, angles, output, jobs, quick, calibration_file, progress=shown.say,
-                            calibrator=shown.calibrate, on_point=shown.point, seeds=seeds, scheduler=scheduler)
+        summary = (run_sweep(scene_file, angles, output, **common) if ratios is None
+                   else run_outlet_sweep(scene_file, angles, ratios, output, **common))
     except KeyboardInterrupt:
         shown.close()
         interrupted(f"; run the same command to resume (finished points are in {output})")
     shown.close()
-    emit(summary, as_json, format_summary(summary, output, markdown), plane=summary["geometry"] == "wedge")
+    text = (format_summary(summary, output, markdown) if ratios is None
+            else format_outlet_summary(summary, output, markdown))
+    emit(summary, as_json, text, plane=summary["geometry"] == "wedge")
 
 
 @bench.command("crosscheck")

@@ -187,7 +187,8 @@ def failed_record(scene: Scene, message: str) -> dict:
             "source": source(scene.name)}
 
 
-def _cell(x: float | None) -> str:
+def cell(x: float | None) -> str:
+    """A CSV cell: '' for None, else six significant figures."""
     return "" if x is None else f"{x:.6g}"
 
 
@@ -200,7 +201,7 @@ def points_csv(records: list[dict]) -> str:
     for r in sorted(records, key=lambda r: r["half_angle"]):
         if r["dimensionless_discharge"] is None:
             continue
-        writer.writerow([f"{r['half_angle']:g}", _cell(r["dimensionless_discharge"]),
-                         _cell(r["dimensionless_discharge_error"]), r["flow_pattern"], _cell(r["mass_flow_index"]),
-                         _cell(r["index_error"]), r["source"]])
+        writer.writerow([f"{r['half_angle']:g}", cell(r["dimensionless_discharge"]),
+                         cell(r["dimensionless_discharge_error"]), r["flow_pattern"], cell(r["mass_flow_index"]),
+                         cell(r["index_error"]), r["source"]])
     return buffer.getvalue()

@@ -78,26 +78,29 @@ def fill_height(scene: Scene, solid_fraction: float) -> float:
                              _particle_volume(scene) / solid_fraction)
 
 
-def pour_bin_height(scene: Scene, half_angle: float, count: int) -> float:
+def pour_bin_height(scene: Scene, half_angle: float, count: int, scale: float = 1.0) -> float:
     """A bin height that holds `count` of the scene's particles as poured at `half_angle` (at fill.solid_fraction,
-    inside a region one d_max narrower than the walls), with 10 % to spare; at least the scene's own bin height."""
-    r0 = max(0.5 * scene.outlet - scene.d_max, 0.25 * scene.outlet)
+    inside a region one d_max narrower than the walls) in the scene's hopper with its outlet and converging height
+    times `scale`, with 10 % to spare; at least the scene's own bin height."""
+    outlet, height = scene.outlet * scale, scene.height * scale
+    r0 = max(0.5 * outlet - scene.d_max, 0.25 * outlet)
     volume = _particle_volume(scene) * count / scene.count / scene.fill["solid_fraction"]
-    top = height_for_volume(scene.dim, r0, math.tan(math.radians(half_angle)), scene.height, volume)
-    return max(scene.bin_height, 1.1 * top + scene.d_max - scene.height)
+    top = height_for_volume(scene.dim, r0, math.tan(math.radians(half_angle)), height, volume)
+    return max(scene.bin_height, 1.1 * top + scene.d_max - height)
 
 
-def resize(data: dict, scene: Scene, half_angle: float, ratio: float) -> int:
+def resize(data: dict, scene: Scene, half_angle: float, ratio: float, scale: float = 1.0,
+           time_factor: float | None = None) -> int:
     """In `data` (the dict of `scene`, to be changed in place): `ratio` times the scene's particles, a bin that holds
-    them as poured at `half_angle` (pour_bin_height), and run.discharge_time (or discharge_steps) lengthened in
-    proportion (never shortened). Returns the new count."""
+    them as poured at `half_angle` in the hopper scaled by `scale` (pour_bin_height), and run.discharge_time (or
+    discharge_steps) lengthened by `time_factor` (default `ratio`; never shortened). Returns the new count."""
     count = max(1, int(round(scene.count * ratio)))
     data["particles"]["count"] = count
-    data["hopper"]["bin_height"] = pour_bin_height(scene, half_angle, count)
+    data["hopper"]["bin_height"] = pour_bin_height(scene, half_angle, count, scale)
     run = data.setdefault("run", {})
     for key in ("discharge_time", "discharge_steps"):
         if key in run:
-            scaled = run[key] * max(1.0, ratio)
+            scaled = run[key] * max(1.0, ratio if time_factor is None else time_factor)
             run[key] = int(math.ceil(scaled)) if key == "discharge_steps" else float(scaled)
     return count
 
@@ -125,6 +128,31 @@ def at_half_angle(scene: Scene, half_angle: float, solid_fraction: float) -> Sce
         return scene_from_dict(data)
     except InvalidInput as exc:
         raise InvalidInput(f"the scene swept to {half_angle:g}° ({count} particles): {exc}") from None
+
+
+def at_outlet(scene: Scene, outlet_ratio: float, half_angle: float, solid_fraction: float) -> Scene:
+    """The swept scene at `half_angle` (deg) with an outlet of `outlet_ratio` mean particle diameters (D/d, or B/d
+    for a slot), keeping the converging height and the fill height in outlet diameters (H/D and h_f/D of the given
+    scene), so that only D/d changes. The particle count follows from the volume as in `at_half_angle`; the discharge
+    time is lengthened by N/W, W ∝ D^(5/2) (cone) or B^(3/2) per metre (slot), Beverloo's scaling."""
+    if not (math.isfinite(outlet_ratio) and outlet_ratio > 1.0):
+        raise InvalidInput(f"--outlets: {outlet_ratio:g} particle diameters is not an outlet (need more than 1)")
+    if not 0.0 < half_angle < 90.0:
+        raise InvalidInput(f"half-angle {half_angle:g}°: must be between 0 and 90° (from the vertical)")
+    scale = outlet_ratio * scene.diameter / scene.outlet
+    h_f = fill_height(scene, solid_fraction)
+    r0, H = 0.5 * scene.outlet, scene.height
+    ratio = (hopper_volume(scene.dim, r0 * scale, math.tan(math.radians(half_angle)), H * scale, h_f * scale)
+             / hopper_volume(scene.dim, r0, math.tan(scene.theta), H, h_f))
+    data = scene.to_dict()
+    data["hopper"].update(half_angle=float(half_angle), outlet=scene.outlet * scale, height=H * scale)
+    count = resize(data, scene, half_angle, ratio, scale, ratio / scale ** (2.5 if scene.dim == 3 else 1.5))
+    data["scene"]["name"] = f"{scene.name}, half-angle {half_angle:g}°, outlet {outlet_ratio:g} d"
+    try:
+        return scene_from_dict(data)
+    except InvalidInput as exc:
+        raise InvalidInput(f"the scene swept to {half_angle:g}° and D/d = {outlet_ratio:g} ({count} particles): "
+                           f"{exc}") from None
 
 
 def with_seed(scene: Scene, seed: int) -> Scene:

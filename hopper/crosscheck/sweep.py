@@ -24,6 +24,7 @@ import math
 import os
 import time
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 from hopper import __version__, files, validation
 from hopper.bench import machine
@@ -61,7 +62,8 @@ def _read_json(path: str, what: str) -> dict:
     return data
 
 
-def _write_json(path: str, data: dict, what: str) -> None:
+def write_json(path: str, data: dict, what: str) -> None:
+    """`data` as indented JSON at `path`, atomically (hopper.files.write_text)."""
     files.write_text(path, json.dumps(data, indent=2, ensure_ascii=False) + "\n", what)
 
 
@@ -136,18 +138,45 @@ def _describe(rec: dict, plane: bool) -> str:
 DEFAULT_SEEDS = {False: 3, True: 1}
 
 
-def run_sweep(scene_file: str, half_angles: Sequence[float], output: str, jobs: int = 1, quick: bool = False,
-              calibration_file: str | None = None, progress: Callable[[str], None] | None = None,
-              charts: bool = True, calibrator: Callable | None = None,
-              on_point: Callable[[int, int], None] | None = None, seeds: int | None = None,
-              scheduler=None) -> dict:
-    """The sweep (module docstring); returns the summary. Every half-angle is run from `seeds` fill seeds
-    (DEFAULT_SEEDS; hopper.crosscheck.ensemble); `scheduler`: the address of a Dask cluster to run the points on
-    (hopper.crosscheck.executor), else `jobs` local processes. progress(message) tells what happens;
-    calibrator(scene, protocol) replaces hopper.dem.calibrate.calibrate (a progress bar around it); on_point(done,
-    total) is called once the finished runs are known and after each run."""
-    say = progress or (lambda msg: None)
-    half_angles = check_half_angles(half_angles)
+@dataclass(frozen=True)
+class Run:
+    """One DEM run of a sweep: a half-angle (deg), a fill seed and, in a sweep over outlets, the outlet's size in
+    particle diameters (None: the scene's own)."""
+
+    half_angle: float
+    seed: int
+    outlet_ratio: float | None = None
+
+    @property
+    def name(self) -> str:
+        """Its files' name: 'θ_seedS', or 'θ_DR_seedS' in a sweep over outlets."""
+        ratio = "" if self.outlet_ratio is None else f"_D{self.outlet_ratio:g}"
+        return f"{_key(self.half_angle)}{ratio}_seed{self.seed}"
+
+    @property
+    def label(self) -> str:
+        ratio = "" if self.outlet_ratio is None else f", D/d = {self.outlet_ratio:g}"
+        return f"{self.half_angle:g}°{ratio}, seed {self.seed}"
+
+
+@dataclass(frozen=True)
+class Setup:
+    """What every sweep starts from: the base scene, the calibration, the fill seeds and the mass-flow threshold."""
+
+    base: Scene
+    calibration: dict
+    seeds: list[int]
+
+    @property
+    def threshold(self) -> float:
+        return self.base.measure["mass_flow_threshold"]
+
+
+def prepare(scene_file: str, output: str, quick: bool, calibration_file: str | None, seeds: int | None, jobs: int,
+            say: Callable[[str], None], calibrator: Callable | None, identity_extra: dict | None = None) -> Setup:
+    """Check the options, make (or reopen) the output directory, warn of clogging, and calibrate the material once
+    (or take the given or saved calibration). A directory of another sweep (scene, options, seeds, calibration) is
+    refused."""
     if jobs < 1:
         raise InvalidInput(f"--jobs {jobs}: need at least 1")
     count = DEFAULT_SEEDS[quick] if seeds is None else seeds
@@ -158,15 +187,16 @@ def run_sweep(scene_file: str, half_angles: Sequence[float], output: str, jobs: 
     fill_seeds = ensemble.seeds(base.seed, count)
     given = load_calibration(calibration_file) if calibration_file else None
     identity = {"scene": base.to_dict(), "quick": quick, "seeds": fill_seeds,
-                "calibration": None if given is None else {k: given[k] for k in CALIBRATION_KEYS}}
+                "calibration": None if given is None else {k: given[k] for k in CALIBRATION_KEYS},
+                **(identity_extra or {})}
     manifest = os.path.join(output, "sweep.json")
     if os.path.exists(manifest):
         if _read_json(manifest, "sweep").get("identity") != _plain(identity):
             raise InvalidInput(f"--output {output!r} holds a sweep of another scene or other options (or another "
-                               "--calibration or --seeds); use another directory (or remove it)")
+                               "--calibration, --seeds or --outlets); use another directory (or remove it)")
     else:
         os.makedirs(output, exist_ok=True)
-        _write_json(manifest, {"identity": identity, "version": __version__}, "sweep.json")
+        write_json(manifest, {"identity": identity, "version": __version__}, "sweep.json")
     _make_folders(output)
     for warning in scenes.clogging_warnings(base):
         say(f"crosscheck: warning: {warning}")
@@ -177,60 +207,60 @@ def run_sweep(scene_file: str, half_angles: Sequence[float], output: str, jobs: 
         calibration = given if given is not None else check_calibration(
             _calibrate(base, quick, say, calibrator),
             "the calibration of the scene's material (the material cannot be swept)")
-        _write_json(cal_path, calibration, "calibration.json")
-    threshold = base.measure["mass_flow_threshold"]
-    runs = [(t, s) for t in half_angles for s in fill_seeds]
-    swept = {(t, s): scenes.with_seed(scenes.at_half_angle(base, t, calibration["solid_fraction"]), s)
-             for t, s in runs}
-    records: dict[tuple[float, int], dict] = {}
-    for run in runs:
-        saved = _saved_record(_point_file(output, *run), swept[run], say)
+        write_json(cal_path, calibration, "calibration.json")
+    return Setup(base, calibration, fill_seeds)
+
+
+def run_all(output: str, swept: dict[Run, Scene], threshold: float, jobs: int, scheduler,
+            say: Callable[[str], None], on_point: Callable[[int, int], None] | None) -> tuple[dict, dict]:
+    """Run every scene of `swept` not finished before (a damaged or another scene's point file is run again), on
+    `jobs` local processes or the Dask cluster at `scheduler`, saving each as it finishes; returns the records (each
+    with its seed and velocity profile) and the fields, both by run."""
+    records: dict[Run, dict] = {}
+    for run, scene in swept.items():
+        saved = _saved_record(_point_file(output, run), scene, say)
         if saved is not None:
-            records[run] = {**saved, "seed": run[1]}
-    pending = [run for run in runs if run not in records]
-    plane = base.dim == 2
-    say(f"crosscheck: {len(half_angles)} half-angles × {count} seeds, {len(records)} runs done before, "
-        f"{len(pending)} to run " + (f"on the Dask cluster at {scheduler}" if scheduler is not None else
-                                     f"({min(jobs, max(len(pending), 1))} at a time)"))
-    start = time.perf_counter()
+            records[run] = {**saved, "seed": run.seed}
+    pending = [run for run in swept if run not in records]
+    plane = next(iter(swept.values())).dim == 2
+    total = len(swept)
+    say(f"crosscheck: {total} runs, {len(records)} done before, {len(pending)} to run "
+        + (f"on the Dask cluster at {scheduler}" if scheduler is not None else
+           f"({min(jobs, max(len(pending), 1))} at a time)"))
     tell = on_point or (lambda done, total: None)
-    tell(len(records), len(runs))
+    tell(len(records), total)
 
-    def label(run: tuple[float, int]) -> str:
-        return f"{run[0]:g}° seed {run[1]}" if count > 1 else f"{run[0]:g}°"
+    def failed(run: Run, exc: HopperError) -> None:
+        records[run] = {**points.failed_record(swept[run], str(exc)), "seed": run.seed}
+        say(f"crosscheck: [{len(records)}/{total}] {run.label}: the DEM run failed: {exc} (not kept: a rerun tries "
+            "it again)")
+        tell(len(records), total)
 
-    def failed(run: tuple[float, int], exc: HopperError) -> None:
-        records[run] = {**points.failed_record(swept[run], str(exc)), "seed": run[1]}
-        say(f"crosscheck: [{len(records)}/{len(runs)}] {label(run)}: the DEM run failed: {exc} (not kept: a rerun "
-            "tries it again)")
-        tell(len(records), len(runs))
-
-    def finished(run: tuple[float, int], out: dict) -> None:
-        sc = swept[run]
-        rec = {**points.record(sc, out["dem"], threshold), "seed": run[1]}
+    def finished(run: Run, out: dict) -> None:
+        scene = swept[run]
+        rec = {**points.record(scene, out["dem"], threshold), "seed": run.seed}
         if out["fields_csv"] is not None:
-            files.write_text(_fields_file(output, *run), out["fields_csv"], "fields")
-        _write_json(_point_file(output, *run), {"scene": sc.to_dict(), "record": rec, "dem": out["dem"]}, "point")
-        checkpoint = _checkpoint(output, *run)
+            files.write_text(_fields_file(output, run), out["fields_csv"], "fields")
+        write_json(_point_file(output, run), {"scene": scene.to_dict(), "record": rec, "dem": out["dem"]}, "point")
+        checkpoint = _checkpoint(output, run)
         if os.path.exists(checkpoint):
             os.remove(checkpoint)
         records[run] = rec
-        say(f"crosscheck: [{len(records)}/{len(runs)}] {_describe(rec, plane)}" + (f", seed {run[1]}" if count > 1
-                                                                                   else "")
+        say(f"crosscheck: [{len(records)}/{total}] {_describe(rec, plane)} ({run.label})"
             + (f"; {out['note']}" if out.get("note") else ""))
-        tell(len(records), len(runs))
+        tell(len(records), total)
 
     if scheduler is None and (jobs == 1 or len(pending) <= 1):
         for run in pending:
             try:
-                out = points.run_point(swept[run].to_dict(), _checkpoint(output, *run))
+                out = points.run_point(swept[run].to_dict(), _checkpoint(output, run))
             except HopperError as exc:
                 failed(run, exc)
                 continue
             finished(run, out)
     elif pending:
         with executor.pool_for(jobs, len(pending), scheduler) as pool:
-            futures = {pool.submit(points.run_point, swept[run].to_dict(), _checkpoint(output, *run)): run
+            futures = {pool.submit(points.run_point, swept[run].to_dict(), _checkpoint(output, run)): run
                        for run in pending}
             for future in cf.as_completed(futures):
                 try:
@@ -239,15 +269,37 @@ def run_sweep(scene_file: str, half_angles: Sequence[float], output: str, jobs: 
                     failed(futures[future], exc)
                     continue
                 finished(futures[future], out)
-    fields = {run: _read_fields(output, *run, say) for run in runs}
-    for run in runs:  # from the fields written, so that a resumed or older run has its profile too
+    fields = {run: _read_fields(output, run, say) for run in swept}
+    for run in swept:  # from the fields written, so that a resumed or older run has its profile too
         records[run] = {**records[run], "velocity_profile": points.velocity_profile(swept[run], fields[run])}
-    ensemble_points = [ensemble.point([records[(t, s)] for s in fill_seeds], threshold) for t in half_angles]
-    summary = summarise(base, calibration, ensemble_points, threshold, quick)
+    return records, fields
+
+
+def run_sweep(scene_file: str, half_angles: Sequence[float], output: str, jobs: int = 1, quick: bool = False,
+              calibration_file: str | None = None, progress: Callable[[str], None] | None = None,
+              charts: bool = True, calibrator: Callable | None = None,
+              on_point: Callable[[int, int], None] | None = None, seeds: int | None = None,
+              scheduler=None) -> dict:
+    """The sweep over half-angles (module docstring); returns the summary. Every half-angle is run from `seeds` fill
+    seeds (DEFAULT_SEEDS; hopper.crosscheck.ensemble); `scheduler`: the address of a Dask cluster to run the points
+    on (hopper.crosscheck.executor), else `jobs` local processes. progress(message) tells what happens;
+    calibrator(scene, protocol) replaces hopper.dem.calibrate.calibrate (a progress bar around it); on_point(done,
+    total) is called once the finished runs are known and after each run."""
+    say = progress or (lambda msg: None)
+    half_angles = check_half_angles(half_angles)
+    setup = prepare(scene_file, output, quick, calibration_file, seeds, jobs, say, calibrator)
+    base, calibration = setup.base, setup.calibration
+    swept = {Run(t, s): scenes.with_seed(scenes.at_half_angle(base, t, calibration["solid_fraction"]), s)
+             for t in half_angles for s in setup.seeds}
+    start = time.perf_counter()
+    records, fields = run_all(output, swept, setup.threshold, jobs, scheduler, say, on_point)
+    ensemble_points = [ensemble.point([records[Run(t, s)] for s in setup.seeds], setup.threshold)
+                       for t in half_angles]
+    summary = summarise(base, calibration, ensemble_points, setup.threshold, quick)
     summary.update(wall_time=time.perf_counter() - start, **machine())
     check_finite(summary)  # before points.csv and summary.json are written from it
     files.write_text(os.path.join(output, "points.csv"), points.points_csv(summary["points"]), "points.csv")
-    _write_json(os.path.join(output, "summary.json"), summary, "summary.json")
+    write_json(os.path.join(output, "summary.json"), summary, "summary.json")
     if charts:
         from hopper.charts.crosscheck import discharge_figure, fields_figure, index_figure, profiles_figure
         from hopper.charts.output import save_figure
@@ -255,7 +307,8 @@ def run_sweep(scene_file: str, half_angles: Sequence[float], output: str, jobs: 
         save_figure(index_figure(summary), os.path.join(output, "index.png"))
         save_figure(discharge_figure(summary), os.path.join(output, "discharge.png"))
         save_figure(profiles_figure(summary), os.path.join(output, "profiles.png"))
-        drawn = {t: fields[(t, fill_seeds[0])] for t in half_angles if fields[(t, fill_seeds[0])] is not None}
+        first = {t: fields[Run(t, setup.seeds[0])] for t in half_angles}
+        drawn = {t: f for t, f in first.items() if f is not None}
         if drawn:
             save_figure(fields_figure(summary, drawn), os.path.join(output, "fields.png"))
     return summary
@@ -322,29 +375,24 @@ def check_finite(data) -> None:
             check_finite(value)
 
 
-def _run_key(half_angle: float, seed: int) -> str:
-    """The file name of one run (a half-angle and a fill seed): 'θ_seedS'."""
-    return f"{_key(half_angle)}_seed{seed}"
+def _checkpoint(output: str, run: Run) -> str:
+    return os.path.join(output, "points", f"{run.name}.checkpoint.npz")
 
 
-def _checkpoint(output: str, half_angle: float, seed: int) -> str:
-    return os.path.join(output, "points", f"{_run_key(half_angle, seed)}.checkpoint.npz")
+def _point_file(output: str, run: Run) -> str:
+    return os.path.join(output, "points", f"{run.name}.json")
 
 
-def _point_file(output: str, half_angle: float, seed: int) -> str:
-    return os.path.join(output, "points", f"{_run_key(half_angle, seed)}.json")
+def _fields_file(output: str, run: Run) -> str:
+    return os.path.join(output, "fields", f"{run.name}.csv")
 
 
-def _fields_file(output: str, half_angle: float, seed: int) -> str:
-    return os.path.join(output, "fields", f"{_run_key(half_angle, seed)}.csv")
-
-
-def _read_fields(output: str, half_angle: float, seed: int, say: Callable[[str], None]) -> dict | None:
+def _read_fields(output: str, run: Run, say: Callable[[str], None]) -> dict | None:
     """The velocity fields a point wrote (fields/θ.csv, hopper.dem.measure.read_fields_csv), or None without them;
     a damaged file is said and left out (the point keeps its numbers, without a velocity profile)."""
     from hopper.dem.measure import read_fields_csv
 
-    path = _fields_file(output, half_angle, seed)
+    path = _fields_file(output, run)
     if not os.path.exists(path):
         return None
     try:

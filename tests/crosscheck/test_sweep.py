@@ -162,10 +162,10 @@ def test_cli_with_a_given_calibration(tiny, tmp_path, json_vocabulary, monkeypat
             str(out / "calibration.json"), "-o", str(tmp_path / "o")]
     r = CliRunner().invoke(main, args)
     assert r.exit_code == 0, r.output
-    assert "DEM transition" in r.stdout and "25°" in r.stdout and "1 runs done before" not in r.stderr
+    assert "DEM transition" in r.stdout and "25°" in r.stdout and "1 done before" not in r.stderr
     r = CliRunner().invoke(main, [*args, "--json"])
     assert r.exit_code == 0, r.output
-    assert "1 runs done before, 0 to run" in r.stderr
+    assert "1 runs, 1 done before, 0 to run" in r.stderr
     document = json.loads(r.stdout)
     json_vocabulary(document)
     assert document["points"][0]["half_angle"] == 25.0

@@ -1,0 +1,170 @@
+"""`hopper crosscheck --outlets`: the DEM over outlet sizes at fixed half-angles, and Beverloo's law fitted to it.
+
+Each half-angle is run at several outlet sizes R = D/d (B/d for a slot), keeping the converging height and the
+fill height in outlet diameters (hopper.crosscheck.scenes.at_outlet), each from the sweep's fill seeds
+(hopper.crosscheck.ensemble). Per half-angle the dimensionless discharges V/√(g D) of the points are fitted, by
+weighted least squares with the points' errors, to Beverloo's form (Beverloo, Leniger & van de Velde 1961, Chem.
+Eng. Sci. 15, 260–269; docs/reference.md §4.1):
+
+    cone:  W = C ρ_b √g (D − k d)^(5/2)   ⇔   V/√(g D) = C_∞ (1 − k/R)^(5/2),   C_∞ = 4 C/π,
+    slot:  W = C ρ_b √g (B − k d)^(3/2) per metre of slot   ⇔   V/√(g B) = C_∞ (1 − k/R)^(3/2),   C_∞ = C,
+
+with V = W/(ρ_b A_o) as the DEM points define it (hopper.crosscheck.points). C_∞ is the DEM's dimensionless discharge
+extrapolated to D/d → ∞, the limit the continuum models describe, and k the empty-annulus size correction of this
+material. Each continuum model's V/√(g D) at the calibrated φ, φ_w without any size term is put beside C_∞: the
+theory's error in its own limit, measured. All points are DEM results of this contact model, not measurements.
+"""
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+import time
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from hopper import files
+from hopper.bench import machine
+from hopper.crosscheck import ensemble, index, points, scenes, sweep
+from hopper.errors import HopperError, InvalidInput
+from hopper.flow import MODELS
+
+
+def check_outlets(ratios: Sequence[float]) -> list[float]:
+    """Distinct outlet sizes in particle diameters (> 1), sorted; InvalidInput for fewer than three (two constants
+    are fitted) or one out of range."""
+    for r in ratios:
+        if not (math.isfinite(r) and r > 1.0):
+            raise InvalidInput(f"--outlets: {r:g} is not an outlet size in particle diameters (need more than 1)")
+    out = sorted(set(ratios))
+    if len(out) < 3:
+        raise InvalidInput(f"--outlets: {len(out)} distinct sizes; the fit of C and k needs at least 3")
+    return out
+
+
+def exponent(geometry: str) -> float:
+    """n of (1 − k/R)^n: 5/2 for a cone, 3/2 for a slot per metre."""
+    return 2.5 if geometry == "cone" else 1.5
+
+
+def fit_beverloo(ratios: Sequence[float], values: Sequence[float], errors: Sequence[float], n: float) -> dict:
+    """C_∞ and k of V/√(g D) = C_∞ (1 − k/R)^n by weighted least squares (scipy.optimize.curve_fit, the errors
+    absolute), with their standard errors and the reduced χ²; None with the reason for fewer than three points or a
+    fit that fails."""
+    from scipy.optimize import curve_fit
+
+    r, v, e = (np.asarray(x, float) for x in (ratios, values, errors))
+    out = {"c_infinity": None, "c_infinity_error": None, "beverloo_k": None, "beverloo_k_error": None,
+           "reduced_chi_squared": None, "points_fitted": int(r.size), "fit_reason": None}
+    if r.size < 3:
+        return {**out, "fit_reason": f"{r.size} points with a discharge rate; the fit needs at least 3"}
+
+    def model(x, c, k):
+        return c * np.clip(1.0 - k / x, 1e-12, None) ** n
+
+    try:
+        (c, k), cov = curve_fit(model, r, v, p0=(float(np.max(v)), 1.5), sigma=e, absolute_sigma=True,
+                                bounds=((0.0, -np.inf), (np.inf, float(np.min(r)) * 0.999)))
+    except (RuntimeError, ValueError) as exc:
+        return {**out, "fit_reason": f"the fit did not converge ({exc})"}
+    if not np.all(np.isfinite(cov)):
+        return {**out, "fit_reason": "the fit's covariance is not finite (the points do not fix both C and k)"}
+    chi2 = float(np.sum(((v - model(r, c, k)) / e) ** 2)) / (r.size - 2) if r.size > 2 else None
+    return {**out, "c_infinity": float(c), "c_infinity_error": float(math.sqrt(cov[0, 0])), "beverloo_k": float(k),
+            "beverloo_k_error": float(math.sqrt(cov[1, 1])), "reduced_chi_squared": chi2}
+
+
+def continuum_limits(geometry: str, phi: float, phi_w: float, half_angle: float) -> dict:
+    """Each model's V/√(g D) at the calibrated φ, φ_w as D/d → ∞ (no size term; Beverloo's with k d/D → 0), or None
+    with the reason where it does not apply."""
+    from hopper.flow import correlations
+    from hopper.flow.discharge import M_OF, dimensionless
+
+    out = {}
+    for model in MODELS:
+        try:
+            if model == "beverloo":
+                value = correlations.beverloo(M_OF[geometry], math.radians(half_angle), 1.0, 0.0)
+            else:
+                value = dimensionless(model, geometry, phi, phi_w, half_angle)
+            out[model] = {"value": value, "reason": None}
+        except HopperError as exc:
+            out[model] = {"value": None, "reason": str(exc)}
+    return out
+
+
+def fits(points_: list[dict], geometry: str, phi: float, phi_w: float) -> list[dict]:
+    """Per half-angle: the Beverloo fit of its points (those with a dimensionless discharge and an error), the flow
+    patterns of its points, and each continuum model's limit beside C_∞ (`relative_difference` = model/C_∞ − 1)."""
+    rows = []
+    for t in sorted({p["half_angle"] for p in points_}):
+        mine = [p for p in points_ if p["half_angle"] == t and p["dimensionless_discharge"] is not None
+                and p["dimensionless_discharge_error"]]
+        fit = fit_beverloo([p["outlet_ratio"] for p in mine], [p["dimensionless_discharge"] for p in mine],
+                           [p["dimensionless_discharge_error"] for p in mine], exponent(geometry))
+        limits = continuum_limits(geometry, phi, phi_w, t)
+        for entry in limits.values():
+            known = entry["value"] is not None and fit["c_infinity"]
+            entry["relative_difference"] = entry["value"] / fit["c_infinity"] - 1.0 if known else None
+        rows.append({"half_angle": t, "flow_patterns": sorted({p["flow_pattern"] or "none" for p in points_
+                                                               if p["half_angle"] == t}),
+                     "exponent": exponent(geometry), **fit, "continuum_limits": limits})
+    return rows
+
+
+def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Sequence[float], output: str,
+                     jobs: int = 1, quick: bool = False, calibration_file: str | None = None,
+                     progress: Callable[[str], None] | None = None, calibrator: Callable | None = None,
+                     on_point: Callable[[int, int], None] | None = None, seeds: int | None = None,
+                     scheduler=None) -> dict:
+    """The sweep over outlet sizes (module docstring) with hopper.crosscheck.sweep's directory, resume, seeds and
+    executors; returns the summary (also summary.json, and points.csv with a row per half-angle and outlet)."""
+    say = progress or (lambda msg: None)
+    half_angles = sweep.check_half_angles(half_angles)
+    outlets = check_outlets(outlets)
+    setup = sweep.prepare(scene_file, output, quick, calibration_file, seeds, jobs, say, calibrator,
+                          identity_extra={"outlets": outlets})
+    base, cal = setup.base, setup.calibration
+    swept = {sweep.Run(t, s, r): scenes.with_seed(scenes.at_outlet(base, r, t, cal["solid_fraction"]), s)
+             for t in half_angles for r in outlets for s in setup.seeds}
+    start = time.perf_counter()
+    records, _ = sweep.run_all(output, swept, setup.threshold, jobs, scheduler, say, on_point)
+    pts = [{**ensemble.point([records[sweep.Run(t, s, r)] for s in setup.seeds], setup.threshold), "outlet_ratio": r}
+           for t in half_angles for r in outlets]
+    geometry = "cone" if base.dim == 3 else "wedge"
+    summary = {"model": "crosscheck outlets", "scene": base.name, "geometry": geometry, "engine": "hopper",
+               "quick": quick, "seeds": setup.seeds, "outlets": outlets,
+               "material": {k: cal[k] for k in ("phi", "phi_error", "phi_w", "phi_w_error", "bulk_density",
+                                                "solid_fraction")},
+               "particle_diameter": base.diameter, "density": base.density,
+               "mass_flow_threshold": setup.threshold,
+               "fit_form": ("V/√(g D) = C_∞ (1 − k d/D)^n, n = 5/2 (cone) or 3/2 (slot per metre): Beverloo's "
+                            "W = C ρ_b √g (D − k d)^n"),
+               "fits": fits(pts, geometry, cal["phi"], cal["phi_w"]), "points": pts,
+               "source": points.source(base.name), "wall_time": time.perf_counter() - start, **machine()}
+    sweep.check_finite(summary)
+    files.write_text(os.path.join(output, "points.csv"), outlet_points_csv(pts), "points.csv")
+    sweep.write_json(os.path.join(output, "summary.json"), summary, "summary.json")
+    return summary
+
+
+#: points.csv of a sweep over outlets
+OUTLET_COLUMNS = ("half_angle_deg", "outlet_ratio", "dimensionless_discharge", "error", "seed_scatter",
+                  "flow_pattern", "mass_flow_index", "index_error", "source")
+
+
+def outlet_points_csv(pts: list[dict]) -> str:
+    """One row per half-angle and outlet with a discharge rate (OUTLET_COLUMNS)."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(OUTLET_COLUMNS)
+    for p in pts:
+        if p["dimensionless_discharge"] is None:
+            continue
+        writer.writerow([f"{p['half_angle']:g}", f"{p['outlet_ratio']:g}", points.cell(p["dimensionless_discharge"]),
+                         points.cell(p["dimensionless_discharge_error"]),
+                         points.cell(p["dimensionless_discharge_seed_scatter"]), p["flow_pattern"] or index.UNDETERMINED,
+                         points.cell(p["mass_flow_index"]), points.cell(p["index_error"]), p["source"]])
+    return buffer.getvalue()
