@@ -1,27 +1,11 @@
 """Benchmarks (`hopper bench ...`): speed against error, with the machine and the date they were measured on."""
 from __future__ import annotations
 
-import datetime
-import os
-import platform
 import statistics
 import time
 from collections.abc import Callable
 
-
-def machine() -> dict:
-    """The machine and date a timing belongs to: {"machine": "...", "date": "YYYY-MM-DD"}."""
-    cpu = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo", encoding="utf-8", errors="replace") as fh:
-            names = [line.split(":", 1)[1].strip() for line in fh if line.startswith("model name")]
-        cpu = names[0] if names else cpu
-    except OSError:
-        pass
-    cores = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count()
-    return {"machine": f"{cpu}, {cores} cores, {platform.system()} {platform.release()}, Python "
-                       f"{platform.python_version()}",
-            "date": datetime.date.today().isoformat()}
+from hopper.provenance import machine  # noqa: F401  (the benches' label, re-exported for them)
 
 
 def measured_on(result: dict) -> str:

@@ -151,7 +151,7 @@ def _bench_table(result: dict) -> str:
 def bench_kinematic(geometry: str, cells: tuple[int, ...], steps: tuple[int, ...], fipy_max_steps: int,
                     repeats: int, markdown: bool, as_json: bool) -> None:
     """Work-precision table of the kinematic solver: error against the analytic point sink versus time."""
-    from hopper.bench import machine
+    from hopper.provenance import machine
     from hopper.bench.kinematic import format_markdown, work_precision
 
     result = {**work_precision(geometry, cells, steps, repeats=repeats, fipy_max_steps=fipy_max_steps), **machine()}

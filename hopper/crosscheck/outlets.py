@@ -26,7 +26,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 
 from hopper import files
-from hopper.bench import machine
+from hopper.provenance import machine
 from hopper.crosscheck import ensemble, index, points, scenes, sweep
 from hopper.errors import HopperError, InvalidInput
 from hopper.flow import MODELS

@@ -27,7 +27,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from hopper import __version__, files, validation
-from hopper.bench import machine
+from hopper.provenance import machine
 from hopper.crosscheck import ensemble, executor, index, points, scenes, theory
 from hopper.dem.scene import Scene, scene_from_dict
 from hopper.errors import HopperError, InvalidInput, NonFiniteResult
