@@ -203,7 +203,7 @@ def dem_run(ctx: click.Context, scene_file: str, as_json: bool, dump_dir: str | 
         from hopper.dem.measure import fields_csv
 
         write_text(os.path.join(dump_dir, "fields.csv"), fields_csv(fields), "fields.csv")
-    emit(data, as_json, _format(data, scene.dim == 2), plane=scene.dim == 2)
+    emit(data, as_json, _format(data, scene.plane_flow), plane=scene.plane_flow)
     if data["mass_flow_rate"] is None:
         ctx.exit(EXIT_NO_RATE)
 

@@ -97,7 +97,7 @@ def velocity_profile(scene: Scene, fields: dict | None) -> dict | None:
 
     if fields is None or scene.flat:
         return None
-    profile = dem_profile(fields, 1 if scene.dim == 3 else 0, scene.theta, scene.outlet, scene.height)
+    profile = dem_profile(fields, 0 if scene.plane_flow else 1, scene.theta, scene.outlet, scene.height)
     return None if profile is None else profile.to_dict()
 
 
@@ -134,7 +134,7 @@ def record(scene: Scene, dem: dict, threshold: float) -> dict:
     elif not nu:
         reason = "no bulk solid fraction (the fill has no core in the converging section)"
     else:
-        area = math.pi * scene.outlet**2 / 4.0 if scene.dim == 3 else scene.outlet
+        area = scene.outlet if scene.plane_flow else math.pi * scene.outlet**2 / 4.0  # a slot's A_o per metre
         velocity = rate / (nu * scene.density * area)
         value = velocity / math.sqrt(scene.gravity * scene.outlet)
         error = value * rate_error / rate if rate_error is not None else None

@@ -6,8 +6,8 @@ the same height h_f above the outlet:
 
     N(θ_w) = N_0 · V(h_f; θ_w) / V(h_f; θ_0),   V(h_f; θ_0) = Σ v_p / ν,
 
-V(h; θ) the volume of the hopper up to height h (a cone frustum, or per metre of depth a trapezium, and above H the
-bin's cylinder or slab), N_0 and Σ v_p the count and particle volume of the given scene (at θ_0), ν the solid
+V(h; θ) the volume of the hopper up to height h (a cone frustum, or per metre of depth a trapezium in a wedge, 2D or
+3D, and above H the bin's cylinder or slab), N_0 and Σ v_p the count and particle volume of the given scene (at θ_0), ν the solid
 fraction of the material in steady flow (from its calibration). The discharge time grows with N, and the bin is made
 tall enough to hold the particles as they are poured (`pour_bin_height`; above h_f it stays empty once they have
 settled). `--quick` scales N_0 down to QUICK_PARTICLES at θ_0.
@@ -44,37 +44,40 @@ def check_sweepable(scene: Scene) -> None:
                            "remove it (the fill then follows the hopper)")
 
 
-def hopper_volume(dim: int, r0: float, tan_t: float, height: float, top: float) -> float:
-    """Volume (3D, m³) or area per metre of depth (2D, m²) of the hopper up to `top` above the outlet: converging
-    section of outlet radius r0 (half-width in 2D), wall slope tan_t and height `height`, then the bin."""
+def hopper_volume(geometry: str, r0: float, tan_t: float, height: float, top: float) -> float:
+    """Volume (a cone, m³) or volume per metre of depth (a wedge, m²) of the hopper up to `top` above the outlet:
+    converging section of outlet radius (or half-width) r0, wall slope tan_t and height `height`, then the bin."""
     h = min(top, height)
     r = r0 + h * tan_t
     rt = r0 + height * tan_t
     above = max(top - height, 0.0)
-    if dim == 3:
+    if geometry == "cone":
         return math.pi / 3.0 * h * (r0 * r0 + r0 * r + r * r) + math.pi * rt * rt * above
     return h * (r0 + r) + 2.0 * rt * above
 
 
-def height_for_volume(dim: int, r0: float, tan_t: float, height: float, volume: float) -> float:
+def height_for_volume(geometry: str, r0: float, tan_t: float, height: float, volume: float) -> float:
     """The height above the outlet up to which the hopper (as in `hopper_volume`) holds `volume` (bisection)."""
     lo, hi = 0.0, max(height, r0, 1e-12)
-    while hopper_volume(dim, r0, tan_t, height, hi) < volume:
+    while hopper_volume(geometry, r0, tan_t, height, hi) < volume:
         hi *= 2.0
     for _ in range(100):
         mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if hopper_volume(dim, r0, tan_t, height, mid) < volume else (lo, mid)
+        lo, hi = (mid, hi) if hopper_volume(geometry, r0, tan_t, height, mid) < volume else (lo, mid)
     return 0.5 * (lo + hi)
 
 
 def _particle_volume(scene: Scene) -> float:
+    """The particles' volume (m³), per metre of depth in a wedge (m²: discs' area, or a 3D wedge's over its depth),
+    as hopper_volume."""
     rad = scene.radii()
-    return float(np.sum(4.0 / 3.0 * math.pi * rad**3 if scene.dim == 3 else math.pi * rad**2))
+    volume = float(np.sum(4.0 / 3.0 * math.pi * rad**3 if scene.dim == 3 else math.pi * rad**2))
+    return volume / scene.plane_depth if scene.plane_flow else volume
 
 
 def fill_height(scene: Scene, solid_fraction: float) -> float:
     """h_f: the height above the outlet that the scene's particles fill at solid fraction ν."""
-    return height_for_volume(scene.dim, 0.5 * scene.outlet, math.tan(scene.theta), scene.height,
+    return height_for_volume(scene.geometry, 0.5 * scene.outlet, math.tan(scene.theta), scene.height,
                              _particle_volume(scene) / solid_fraction)
 
 
@@ -83,7 +86,7 @@ def pour_bin_height(scene: Scene, half_angle: float, count: int) -> float:
     inside a region one d_max narrower than the walls), with 10 % to spare; at least the scene's own bin height."""
     r0 = max(0.5 * scene.outlet - scene.d_max, 0.25 * scene.outlet)
     volume = _particle_volume(scene) * count / scene.count / scene.fill["solid_fraction"]
-    top = height_for_volume(scene.dim, r0, math.tan(math.radians(half_angle)), scene.height, volume)
+    top = height_for_volume(scene.geometry, r0, math.tan(math.radians(half_angle)), scene.height, volume)
     return max(scene.bin_height, 1.1 * top + scene.d_max - scene.height)
 
 
@@ -115,8 +118,8 @@ def at_half_angle(scene: Scene, half_angle: float, solid_fraction: float) -> Sce
         raise InvalidInput(f"half-angle {half_angle:g}°: must be between 0 and 90° (from the vertical)")
     h_f = fill_height(scene, solid_fraction)
     r0, H = 0.5 * scene.outlet, scene.height
-    ratio = (hopper_volume(scene.dim, r0, math.tan(math.radians(half_angle)), H, h_f)
-             / hopper_volume(scene.dim, r0, math.tan(scene.theta), H, h_f))
+    ratio = (hopper_volume(scene.geometry, r0, math.tan(math.radians(half_angle)), H, h_f)
+             / hopper_volume(scene.geometry, r0, math.tan(scene.theta), H, h_f))
     data = scene.to_dict()
     data["hopper"]["half_angle"] = float(half_angle)
     count = resize(data, scene, half_angle, ratio)

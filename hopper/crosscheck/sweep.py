@@ -172,7 +172,7 @@ def run_sweep(scene_file: str, half_angles: Sequence[float], output: str, jobs: 
         if saved is not None:
             records[t] = saved
     pending = [t for t in half_angles if t not in records]
-    plane = base.dim == 2
+    plane = base.plane_flow
     say(f"crosscheck: {len(half_angles)} half-angles, {len(records)} done before, {len(pending)} to run "
         f"({min(jobs, max(len(pending), 1))} at a time)")
     start = time.perf_counter()
@@ -344,7 +344,7 @@ def summarise(base: Scene, calibration: dict, records: list[dict], threshold: fl
     """The sweep's numbers: material, theory, DEM transition and its differences from the theory's limit (and from
     the velocity limit and Arnold-McLean's closed form), the error of each discharge model against the DEM points in
     mass flow, and the points."""
-    geometry = "cone" if base.dim == 3 else "wedge"
+    geometry = base.geometry
     phi, phi_e = calibration["phi"], calibration["phi_error"]
     phi_w, phi_w_e = calibration["phi_w"], calibration["phi_w_error"]
     limit = theory.mass_flow_limit(geometry, phi, phi_e, phi_w, phi_w_e)

@@ -61,6 +61,7 @@ import numpy as np
 from hopper.dem import shearcell as S
 from hopper.dem.contact import ContactLaw, collision_time_eq13_2
 from hopper.dem.history import row_width
+from hopper.dem.measure import section_area
 from hopper.dem.scene import MAX_PARTICLE_STEPS, MAX_STATIC_OVERLAP, Scene, check_fits_memory, particle_bytes
 from hopper.dem.simulate import Interrupted, sigint_deferred
 from hopper.dem.system import particle_mass
@@ -192,9 +193,10 @@ def _mean_error(values) -> tuple[float, float]:
 # ---------------------------------------------------------------------------------------------- the material
 def scene_stress(scene: Scene) -> float:
     """The scene's stress level (Pa): the weight of its fill over the hopper's widest cross-section, g Σm / A
-    (A = π r_top², or 2 r_top per unit depth), the estimate behind Scene.static_overlap."""
+    (A = π r_top² in a cone, 2 r_top L in a 3D wedge of depth L, 2 r_top per unit depth in 2D), the estimate behind
+    Scene.static_overlap."""
     mass = float(np.sum(particle_mass(scene.dim, scene.radii(), scene.density)))
-    area = math.pi * scene.top_radius**2 if scene.dim == 3 else 2.0 * scene.top_radius
+    area = section_area(scene.top_radius, scene.plane_depth)
     return scene.gravity * mass / area
 
 

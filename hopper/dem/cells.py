@@ -6,7 +6,10 @@ found in the 3×3×3 (3×3 in 2D) block of cells around i. This is O(N) per buil
 particle has moved more than skin/2 since the build, which the integrator checks every step.
 
 Positions outside the grid are clamped into the edge cells: clamping never increases the index distance of two
-particles, so no neighbour is missed. A touching pair's history row is carried from the old list to the new one at
+particles, so no neighbour is missed. Along y the box may instead be periodic with period L_y (a 3D slot hopper's
+periodic depth): the cells then tile L_y exactly, the cell index and the 3-row stencil wrap modulo n_y (n_y ≥
+MIN_PERIODIC_CELLS, so that the stencil never meets a cell twice) and separations are taken to the nearest image,
+`minimum_image`, the hook a sheared (Lees–Edwards) image would extend. A touching pair's history row is carried from the old list to the new one at
 every build (hopper.dem.history.carry_rows). Partners are int32 indices.
 """
 from __future__ import annotations
@@ -16,15 +19,61 @@ import math
 import numba as nb
 import numpy as np
 
+from hopper.errors import InvalidInput
 
-def grid(lo: np.ndarray, hi: np.ndarray, cell: float, dim: int) -> np.ndarray:
-    """Cell-grid parameters [lo_x, lo_y, lo_z, 1/cell, n_x, n_y, n_z] covering the box lo..hi (n_z = 1 in 2D)."""
-    n = np.maximum(1, np.floor((np.asarray(hi, float) - lo) / cell)).astype(int)
+#: a periodic axis needs at least 3 cells: the stencil's rows cy − 1, cy, cy + 1 must be distinct cells
+MIN_PERIODIC_CELLS = 3
+#: grid slots: the period along y and its inverse (both 0 without one)
+PERIOD_Y, INV_PERIOD_Y = 7, 8
+
+
+def grid(lo: np.ndarray, hi: np.ndarray, cell: float, dim: int, period_y: float = 0.0) -> np.ndarray:
+    """Cell-grid parameters [lo_x, lo_y, lo_z, 1/size, n_x, n_y, n_z, L_y, 1/L_y] covering the box lo..hi (n_z = 1
+    in 2D; L_y = 1/L_y = 0 without a period). With period_y = L_y > 0 the box is periodic along y: hi_y − lo_y must
+    be L_y, and the cells (of edge size ≥ cell) tile it exactly."""
+    ext = np.asarray(hi, float) - lo
+    if period_y > 0.0:
+        if not math.isclose(ext[1], period_y, rel_tol=1e-12):
+            raise ValueError("a periodic box spans one period along y")
+        ny = int(math.floor(period_y / cell))
+        if ny < MIN_PERIODIC_CELLS:
+            raise InvalidInput(f"a periodic length of {period_y:g} holds {ny} cells of {cell:g}, fewer than "
+                               f"{MIN_PERIODIC_CELLS}")
+        size = period_y / ny
+        n = np.maximum(1, np.floor(ext / size)).astype(int)
+        n[1] = ny
+        return np.array([lo[0], lo[1], lo[2], 1.0 / size, n[0], n[1], n[2], period_y, 1.0 / period_y])
+    n = np.maximum(1, np.floor(ext / cell)).astype(int)
     if dim == 2:
         n[2] = 1
     # the cells may be a little larger than `cell` so that they tile the box exactly
-    size = max(cell, float(np.max((np.asarray(hi, float) - lo)[:dim] / n[:dim])))
-    return np.array([lo[0], lo[1], lo[2], 1.0 / size, n[0], n[1], n[2]], dtype=np.float64)
+    size = max(cell, float(np.max(ext[:dim] / n[:dim])))
+    return np.array([lo[0], lo[1], lo[2], 1.0 / size, n[0], n[1], n[2], 0.0, 0.0], dtype=np.float64)
+
+
+@nb.njit(cache=True, fastmath=True, inline="always")
+def minimum_image(dy, g):
+    """The separation dy along y taken to the nearest periodic image, dy − k L_y with k = rint(dy/L_y), and k (the
+    periods it was moved by). Exact without a period (L_y = 1/L_y = 0: k = 0). A Lees–Edwards boundary would also
+    shift dx, and the relative velocity, by k times its offset."""
+    k = np.rint(dy * g[INV_PERIOD_Y])
+    return dy - k * g[PERIOD_Y], k
+
+
+@nb.njit(cache=True, fastmath=True, inline="always")
+def wrap(y, g):
+    """The shift s = L_y floor((y − lo_y)/L_y) that brings y − s into the periodic box [lo_y, lo_y + L_y) (0
+    without a period)."""
+    return g[PERIOD_Y] * math.floor((y - g[1]) * g[INV_PERIOD_Y])
+
+
+@nb.njit(cache=True, fastmath=True, inline="always")
+def stencil_rows(g, cy):
+    """The rows of the 3-row stencil about row cy along y, as range(first, stop) to be taken modulo n_y: clamped
+    to the grid, or wrapping when y is periodic."""
+    if g[PERIOD_Y] > 0.0:
+        return cy - 1, cy + 2
+    return max(cy - 1, 0), min(cy + 2, int(g[5]))
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")
@@ -37,7 +86,10 @@ def _cell_index(g, x, y, z):
     cy = int(math.floor((y - g[1]) * inv))
     cz = int(math.floor((z - g[2]) * inv))
     cx = min(max(cx, 0), nx - 1)
-    cy = min(max(cy, 0), ny - 1)
+    if g[PERIOD_Y] > 0.0:
+        cy = cy % ny
+    else:
+        cy = min(max(cy, 0), ny - 1)
     cz = min(max(cz, 0), nz - 1)
     return cx, cy, cz
 
@@ -87,10 +139,11 @@ def _scan(g, x, rad, active, skin, start, order, nb_start, nb_j, fill_pass):
         zi = x[i, 2]
         ri = rad[i] + skin
         cx, cy, cz = _cell_index(g, xi, yi, zi)
+        b0, b1 = stencil_rows(g, cy)
         k = nb_start[i] if fill_pass else 0
         for cc in range(max(cz - 1, 0), min(cz + 2, nz)):
-            for cb in range(max(cy - 1, 0), min(cy + 2, ny)):
-                base = (cc * ny + cb) * nx
+            for row in range(b0, b1):
+                base = (cc * ny + row % ny) * nx
                 c0 = base + max(cx - 1, 0)
                 c1 = base + min(cx + 1, nx - 1)
                 for p in range(start[c0], start[c1 + 1]):
@@ -98,7 +151,7 @@ def _scan(g, x, rad, active, skin, start, order, nb_start, nb_j, fill_pass):
                     if j <= i:
                         continue
                     dx = x[j, 0] - xi
-                    dy = x[j, 1] - yi
+                    dy, _ = minimum_image(x[j, 1] - yi, g)
                     dz = x[j, 2] - zi
                     cut = ri + rad[j]
                     if dx * dx + dy * dy + dz * dz < cut * cut:
@@ -124,9 +177,13 @@ def build_neighbours(g, x, rad, active, skin):
     return nb_start, nb_j, start, order
 
 
-def brute_force_pairs(x: np.ndarray, rad: np.ndarray, skin: float) -> set[tuple[int, int]]:
-    """Every pair i < j with |x_i − x_j| < R_i + R_j + skin, by the O(N²) definition (for tests)."""
-    d = np.linalg.norm(x[:, None, :] - x[None, :, :], axis=-1)
+def brute_force_pairs(x: np.ndarray, rad: np.ndarray, skin: float, period_y: float = 0.0) -> set[tuple[int, int]]:
+    """Every pair i < j with |x_i − x_j| < R_i + R_j + skin, by the O(N²) definition, the y separation taken to the
+    nearest image if y has period period_y > 0 (for tests)."""
+    sep = x[:, None, :] - x[None, :, :]
+    if period_y > 0.0:
+        sep[..., 1] -= period_y * np.round(sep[..., 1] / period_y)
+    d = np.linalg.norm(sep, axis=-1)
     cut = rad[:, None] + rad[None, :] + skin
     i, j = np.nonzero(np.triu(d < cut, k=1))
     return set(zip(i.tolist(), j.tolist()))

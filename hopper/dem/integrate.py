@@ -1,6 +1,8 @@
 """The time-stepping kernel: velocity Verlet for translation and rotation (as LAMMPS `fix nve/sphere`), Verlet
 neighbour lists rebuilt when a particle has moved more than skin/2, particle–particle and particle–wall contacts
 (hopper.dem.contact), outlet-crossing tallies, removal below the outlet and optional re-insertion at the top.
+Along y the box may be periodic (the grid `g`, hopper.dem.cells): positions are wrapped into it after each drift
+(their list reference x0 with them) and pair separations taken to the nearest image.
 
 One call advances `nsteps` steps entirely in compiled code. Everything the next call needs (forces, lists,
 history, counters, the random-number state) lives in the arrays, so a run split into calls, or stopped and resumed
@@ -15,7 +17,7 @@ import math
 import numba as nb
 import numpy as np
 
-from hopper.dem.cells import _cell_index, bin_particles, build_neighbours
+from hopper.dem.cells import PERIOD_Y, _cell_index, bin_particles, build_neighbours, minimum_image, stencil_rows, wrap
 from hopper.dem.contact import (AN, AR, ARM, AT, BN, BR, BT, FABS, HERTZ, KN, KR, KT, MU, MUR, ONSET, ROTATE,
                                 pair_force, rolling_torque)
 from hopper.dem.history import NO_ROW, carry_rows, grow, release, release_all
@@ -24,8 +26,8 @@ from hopper.dem.walls import wall_distance, wall_reff
 # sim (float64): run constants
 DT, GX, GY, GZ, SKIN, OUTLET, REMOVE, AXIS, REINSERT, INSERT_EVERY, VIX, VIY, VIZ, HALF_STEP = range(14)
 SIM_SIZE = 14
-# ins (float64): insertion region [radius, bottom, top, 0, 0, 0]: |x| < radius (2D) or a disc (3D) at heights
-# bottom..top, centred on the axis
+# ins (float64): insertion region [radius, bottom, top, depth, 0, 0]: |x| < radius (2D), a disc (3D, depth 0) or
+# the box |x| < radius, |y| < depth/2 (3D slot hopper) at heights bottom..top, centred on the axis
 # cnt (int64): counters; PAIR_FREE, WALL_FREE: the free rows of the pair and wall history pools (hopper.dem.history)
 STEP, BUILDS, PENDING, LAST_INSERT, PSTEPS, FORCE_BUILD, NACTIVE, PAIR_FREE, WALL_FREE = range(9)
 CNT_SIZE = 9
@@ -74,14 +76,15 @@ def _free(g, x, rad, active, walls, start, order, px, py, pz, r, placed, nplaced
     ny = int(g[5])
     nz = int(g[6])
     cx, cy, cz = _cell_index(g, px, py, pz)
+    b0, b1 = stencil_rows(g, cy)
     for cc in range(max(cz - 1, 0), min(cz + 2, nz)):
-        for cb in range(max(cy - 1, 0), min(cy + 2, ny)):
+        for row in range(b0, b1):
             for ca in range(max(cx - 1, 0), min(cx + 2, nx)):
-                c = (cc * ny + cb) * nx + ca
+                c = (cc * ny + row % ny) * nx + ca
                 for p in range(start[c], start[c + 1]):
                     j = order[p]
                     dx = x[j, 0] - px
-                    dy = x[j, 1] - py
+                    dy, _ = minimum_image(x[j, 1] - py, g)
                     dz = x[j, 2] - pz
                     s = r + rad[j]
                     if dx * dx + dy * dy + dz * dz < s * s:
@@ -89,7 +92,7 @@ def _free(g, x, rad, active, walls, start, order, px, py, pz, r, placed, nplaced
     for k in range(nplaced):
         j = placed[k]
         dx = x[j, 0] - px
-        dy = x[j, 1] - py
+        dy, _ = minimum_image(x[j, 1] - py, g)
         dz = x[j, 2] - pz
         s = r + rad[j]
         if dx * dx + dy * dy + dz * dz < s * s:
@@ -109,7 +112,11 @@ def _reinsert(g, x, v, w, rad, active, fresh, wslot, wph, wfree, walls, sim, ins
             continue
         for _ in range(INSERT_TRIES):
             h = ins[1] + uniform(rng) * (ins[2] - ins[1])
-            if sim[AXIS] == 2.0:  # 3D: uniform in the disc of radius ins[0]
+            if sim[AXIS] == 2.0 and ins[3] > 0.0:  # 3D slot hopper: uniform in the box
+                px = ins[0] * (2.0 * uniform(rng) - 1.0)
+                py = ins[3] * (uniform(rng) - 0.5)
+                pz = h
+            elif sim[AXIS] == 2.0:  # 3D: uniform in the disc of radius ins[0]
                 rr = ins[0] * math.sqrt(uniform(rng))
                 phi = 2.0 * math.pi * uniform(rng)
                 px = rr * math.cos(phi)
@@ -160,7 +167,7 @@ def rebuild(g, x, v, w, x0, rad, active, fresh, nb_start, nb_j, nb_slot, ph, pfr
 
 @nb.njit(cache=True, fastmath=True)
 def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_slot, ph, pfree, wmask, wslot, wph, wfree,
-                   walls, pp, pw, sim, cnt):
+                   walls, pp, pw, sim, g, cnt):
     """Gravity, particle–particle and particle–wall contact forces and torques at the current state. A contact
     that closes takes a history row from its pool, one that opens gives it back (hopper.dem.history); returns the
     pools (ph, pfree, wph, wfree), new arrays if one had to grow. The contact loops stop before a particle whose
@@ -178,10 +185,10 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_slot, p
         tq[i, 0] = 0.0
         tq[i, 1] = 0.0
         tq[i, 2] = 0.0
-    i = _pair_contacts(0, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, cnt)
+    i = _pair_contacts(0, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, g, cnt)
     while i < n:
         ph, pfree, cnt[PAIR_FREE] = grow(ph, pfree, cnt[PAIR_FREE])
-        i = _pair_contacts(i, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, cnt)
+        i = _pair_contacts(i, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, g, cnt)
     i = _wall_contacts(0, x, v, w, f, tq, rad, mass, wmask, wslot, wph, wfree, walls, pw, sim, cnt)
     while i < n:
         wph, wfree, cnt[WALL_FREE] = grow(wph, wfree, cnt[WALL_FREE])
@@ -190,8 +197,9 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_slot, p
 
 
 @nb.njit(cache=True, fastmath=True)
-def _pair_contacts(first, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, cnt):
-    """The particle–particle contacts of particles first, first + 1, ... (forces and torques added to f, tq).
+def _pair_contacts(first, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, g, cnt):
+    """The particle–particle contacts of particles first, first + 1, ... (forces and torques added to f, tq), the
+    separations taken to the nearest image of the grid `g`'s period.
     Returns n when done, or the particle before which it stopped because its pool might run out."""
     n = x.shape[0]
     dt = sim[DT]
@@ -200,6 +208,7 @@ def _pair_contacts(first, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph
     nfree = cnt[PAIR_FREE]
     half_overlap = 0.5 * pp[ARM]  # torque_arm "contact_point": lever R − δ/2
     need_reff = mur > 0.0
+    periodic = g[PERIOD_Y] > 0.0
     for i in range(first, n):
         k0 = nb_start[i]
         k1 = nb_start[i + 1]
@@ -232,6 +241,8 @@ def _pair_contacts(first, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph
             j = nb_j[k]
             dx = xi - x[j, 0]
             dy = yi - x[j, 1]
+            if periodic:
+                dy, _ = minimum_image(dy, g)
             dz = zi - x[j, 2]
             r2 = dx * dx + dy * dy + dz * dz
             rj = rad[j]
@@ -418,6 +429,7 @@ def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active
     reinsert = sim[REINSERT] != 0.0
     insert_every = int(sim[INSERT_EVERY])
     predict = sim[HALF_STEP] == 0.0
+    periodic = g[PERIOD_Y] > 0.0
     done = 0
     for _ in range(nsteps):
         rebuilt = False
@@ -443,6 +455,10 @@ def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active
             x[i, 0] += dt * v[i, 0]
             x[i, 1] += dt * v[i, 1]
             x[i, 2] += dt * v[i, 2]
+            if periodic:  # back into the box, the list's reference with it (the displacement is unchanged)
+                shift = wrap(x[i, 1], g)
+                x[i, 1] -= shift
+                x0[i, 1] -= shift
             h = x[i, ax]
             if h_old >= outlet and h < outlet:
                 tally[CROSSED_MASS] += mass[i]
@@ -482,7 +498,7 @@ def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active
                                               wmask, wslot, wph, wfree, walls, sim, ins, cnt, rng)
             rebuilt = True
         ph, pfree, wph, wfree = compute_forces(x, vp, wp, f, tq, rad, mass, active, nb_start, nb_j, nb_slot, ph, pfree,
-                                               wmask, wslot, wph, wfree, walls, pp, pw, sim, cnt)
+                                               wmask, wslot, wph, wfree, walls, pp, pw, sim, g, cnt)
         for i in range(n):
             if active[i] != 1:
                 continue

@@ -1,8 +1,10 @@
 """Measurements on a discharging hopper: discharge rate over a steady window with a block error estimate,
 time-averaged velocity and solid-fraction fields on a (radial, height) grid, the flow pattern, Beverloo's range.
 
-Radial coordinate: √(x² + y²) in 3D, |x| in 2D (the wedge is folded about its mid-plane). Heights are above the
-outlet. In 2D "volume" is area per unit depth and mass is per unit depth.
+Radial coordinate: √(x² + y²) in a cone, |x| in a wedge (2D discs, or 3D spheres in a slot hopper: the wedge is
+folded about its mid-plane, the fields of a 3D wedge averaged over its depth y). Heights are above the outlet. In
+2D "volume" is area per unit depth and mass is per unit depth. `depth` says the geometry: None for a cone, else the
+depth the plane-flow areas are taken over (a 3D wedge's hopper.depth; 1 m in 2D, per metre of depth).
 
 Flow pattern metric R, the mass-flow index MFI = mean speed at the wall / mean speed on the axis at the same height
 (Johanson's; docs/reference.md §14.1): R = ⟨|v|⟩_wall / ⟨|v|⟩_centre, the mass-weighted mean speed of the
@@ -46,21 +48,28 @@ MEASURED, CLOGGED, STALLED, WINDOW_NOT_REACHED, TOO_FEW_SAMPLES = (
     "measured", "clogged", "stalled", "window not reached", "too few samples")
 
 
-def beverloo(dim: int, bulk_density: float, gravity: float, outlet: float, diameter: float, k: float,
+def section_area(half_width, depth: float | None):
+    """Horizontal cross-section of a hopper of wall radius (or half-width) r (m): π r² in a cone (depth None), 2 r
+    depth in plane flow (m², or m²/m = m per metre of depth in 2D, depth = 1)."""
+    return np.pi * half_width**2 if depth is None else 2.0 * half_width * depth
+
+
+def beverloo(plane: bool, bulk_density: float, gravity: float, outlet: float, diameter: float, k: float,
              half_angle: float = math.pi / 2) -> dict:
     """Beverloo's discharge rate (docs/reference.md §4.1-4.2), from hopper.flow.correlations.beverloo.
 
-    3D, circular orifice of diameter D:  W = C ρ_b √g (D − k d)^{5/2} F      (kg/s), C = 0.58.
-    2D, slot of width B, per unit length: W = C_slot ρ_2D √g (B − k d)^{3/2} F (kg/s per m), C_slot = 1.03; this is
-    the slot form W = C ρ_b √g (l − k d)(B − k d)^{3/2} divided by its length l with l ≫ k d. For discs ρ_2D is the
-    disc material density times the areal solid fraction, so that ρ_2D × area is the mass per unit depth.
+    Cone (plane False), circular orifice of diameter D: W = C ρ_b √g (D − k d)^{5/2} F (kg/s), C = 0.58.
+    Plane flow (a wedge), slot of width B, per unit length: W = C_slot ρ_b √g (B − k d)^{3/2} F (kg/s per m),
+    C_slot = 1.03; this is the slot form W = C ρ_b √g (l − k d)(B − k d)^{3/2} divided by its length l with l ≫ k d.
+    For discs ρ_b is the disc material density times the areal solid fraction, so that ρ_b × area is the mass per
+    unit depth.
     F is the Rose–Tanaka hopper factor for the half-angle (radians; F = 1 for a flat bottom, π/2, the default),
     with the stagnant-zone angle φ_d = 45° of Mathews et al. (2013).
 
     Returns {"model", "k", "rose_tanaka", "mass_flow_rate", "applies", "reason"}: mass_flow_rate None, applies
     False and the reason where the outlet is not wider than k d (Beverloo predicts no flow there).
     """
-    m = 1 if dim == 3 else 0
+    m = 0 if plane else 1
     out = {"model": "beverloo", "k": k, "rose_tanaka": half_angle != math.pi / 2, "mass_flow_rate": None,
            "applies": False, "reason": None}
     try:
@@ -68,7 +77,7 @@ def beverloo(dim: int, bulk_density: float, gravity: float, outlet: float, diame
     except correlations.NotApplicable as exc:
         out["reason"] = str(exc)
         return out
-    area = math.pi * outlet**2 / 4 if dim == 3 else outlet
+    area = outlet if plane else math.pi * outlet**2 / 4
     out.update(mass_flow_rate=bulk_density * area * v * math.sqrt(gravity * outlet), applies=True)
     return out
 
@@ -133,9 +142,10 @@ def field_layout(dim: int, cell: float, r_max: float, h_max: float) -> dict:
 
 
 @nb.njit(cache=True, fastmath=True)
-def sample(x, v, rad, mass, active, dim, cell, nr, nh, r0, tan_t, height, band, acc):
+def sample(x, v, rad, mass, active, dim, plane, cell, nr, nh, r0, tan_t, height, band, acc):
     """Add one instant to the accumulator acc (see field_layout): per bin Σ volume, Σ m, Σ m v_r, Σ m v_h; per slab
-    wall and centre Σ m and Σ m |v| (speed), and the centre's Σ m v_h; the last slot counts the instants."""
+    wall and centre Σ m and Σ m |v| (speed), and the centre's Σ m v_h; the last slot counts the instants. dim: 2
+    discs, 3 spheres; plane: a wedge (radial |x|), else a cone (radial √(x² + y²))."""
     ax = dim - 1
     base = nr * nh * 4
     slab_lo = SLAB_LO * height
@@ -146,14 +156,13 @@ def sample(x, v, rad, mass, active, dim, cell, nr, nh, r0, tan_t, height, band, 
         h = x[i, ax]
         if h < 0.0:
             continue
-        if dim == 3:
-            r = math.sqrt(x[i, 0] * x[i, 0] + x[i, 1] * x[i, 1])
-            vr = (x[i, 0] * v[i, 0] + x[i, 1] * v[i, 1]) / r if r > 0 else 0.0
-            vol = 4.0 / 3.0 * math.pi * rad[i] ** 3
-        else:
+        if plane:
             r = abs(x[i, 0])
             vr = v[i, 0] if x[i, 0] >= 0 else -v[i, 0]
-            vol = math.pi * rad[i] ** 2
+        else:
+            r = math.sqrt(x[i, 0] * x[i, 0] + x[i, 1] * x[i, 1])
+            vr = (x[i, 0] * v[i, 0] + x[i, 1] * v[i, 1]) / r if r > 0 else 0.0
+        vol = 4.0 / 3.0 * math.pi * rad[i] ** 3 if dim == 3 else math.pi * rad[i] ** 2
         vh = v[i, ax]
         m = mass[i]
         ir = int(r / cell)
@@ -180,14 +189,15 @@ def sample(x, v, rad, mass, active, dim, cell, nr, nh, r0, tan_t, height, band, 
     acc[acc.shape[0] - 1] += 1.0
 
 
-def fields(acc: np.ndarray, layout: dict, dim: int) -> dict:
+def fields(acc: np.ndarray, layout: dict, *, depth: float | None) -> dict:
     """Time-averaged fields from a summed accumulator: solid fraction and mass-weighted mean velocities per bin
-    (bins without particles have velocity 0 and count 0)."""
+    (bins without particles have velocity 0 and count 0). depth: None in a cone (annular bins), else the plane-flow
+    depth (module docstring; the two mirror bins ±x of a wedge, over the depth)."""
     nr, nh, c = layout["nr"], layout["nh"], layout["cell"]
     n = max(acc[-1], 1.0)
     g = acc[: nr * nh * 4].reshape(nr, nh, 4)
     r_lo = np.arange(nr) * c
-    bin_vol = (np.pi * ((r_lo + c) ** 2 - r_lo**2) * c if dim == 3 else np.full(nr, 2.0 * c * c))[:, None]
+    bin_vol = (np.pi * ((r_lo + c) ** 2 - r_lo**2) * c if depth is None else np.full(nr, 2.0 * c * c * depth))[:, None]
     with np.errstate(invalid="ignore", divide="ignore"):
         vr = np.where(g[..., 1] > 0, g[..., 2] / g[..., 1], 0.0)
         vh = np.where(g[..., 1] > 0, g[..., 3] / g[..., 1], 0.0)
@@ -262,24 +272,25 @@ def flow_pattern(acc: np.ndarray, layout: dict, threshold: float) -> dict:
 
 
 def bulk_solid_fraction(x: np.ndarray, rad: np.ndarray, active: np.ndarray, dim: int, r0: float, tan_t: float,
-                        height: float, d: float) -> float | None:
+                        height: float, d: float, *, depth: float | None) -> float | None:
     """Solid fraction of the static fill in the core of the section: centres with 0.3 H' < h < 0.7 H' and at least
     one diameter from the wall, particle volume over region volume (area fraction in 2D). H' is the section height
     H, or the top of the fill (95th percentile of the heights) if that is lower. None if there is no such core (no
-    particles, or a section narrower than two diameters)."""
+    particles, or a section narrower than two diameters). dim: 2 discs, 3 spheres; depth: the geometry (module
+    docstring)."""
     ax = dim - 1
     sel = active == 1
     h = x[sel, ax]
     if len(h) == 0:
         return None
     top = min(height, float(np.percentile(h, 95)))
-    r = np.hypot(x[sel, 0], x[sel, 1]) if dim == 3 else np.abs(x[sel, 0])
+    r = np.abs(x[sel, 0]) if depth is not None else np.hypot(x[sel, 0], x[sel, 1])
     rw = r0 + h * tan_t - d
     inside = (h > 0.3 * top) & (h < 0.7 * top) & (r < rw)
     vol = (4 / 3 * np.pi * rad[sel] ** 3) if dim == 3 else np.pi * rad[sel] ** 2
     hs = np.linspace(0.3 * top, 0.7 * top, 201)
     width = np.maximum(r0 + hs * tan_t - d, 0.0)
-    area = np.pi * width**2 if dim == 3 else 2 * width
+    area = section_area(width, depth)
     region = float(np.sum(0.5 * (area[1:] + area[:-1]) * np.diff(hs)))
     return float(np.sum(vol[inside]) / region) if region > 0 else None
 

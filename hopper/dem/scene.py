@@ -4,6 +4,13 @@ Scene frame (hopper.dem.walls): outlet centred on the origin, axis vertical (y u
 degrees, SI units (or any consistent reduced set: the benchmark uses d = m = g = 1). In 2D the particles are discs
 and every mass, force and flow rate is per metre of depth.
 
+Geometries (hopper.geometry): in 2D a "wedge" (discs, plane flow); in 3D a "cone" (spheres, axisymmetric) or a
+"wedge": a slot hopper of spheres, z up, x across the slot, y along it. Its outlet is the slot |x| < B/2 at z = 0,
+its converging walls rise at θ_w from the vertical from x = ±B/2 to `height`, then vertical bin walls to
+`bin_height`: the 2D wedge extruded along y over hopper.depth, which is periodic (depth_boundary = "periodic", y
+wrapping with period depth) or closed by two flat walls at y = ±depth/2 with the wall law ("walls"). Its flow rate is
+per metre of depth (the mass discharged over the depth) and its fields are in the flow plane (x, z), averaged over y.
+
 Tables and keys (defaults in brackets; see examples/dem-wedge.toml):
 
 [scene]         dimension (2 discs in a wedge, 3 spheres in a cone), seed [0], gravity [9.80665], name
@@ -17,10 +24,15 @@ Tables and keys (defaults in brackets; see examples/dem-wedge.toml):
                 "contact_point": R − δ/2 for pairs, as LAMMPS granular], tangential_history ["projected";
                 "rotated": length kept, as LAMMPS granular] (hopper.dem.contact.ContactLaw)
 [wall_contact]  the same keys; missing ones are taken from [contact]
-[hopper]        half_angle (°), outlet (slot width in 2D, diameter in 3D), height (converging section), bin_height [0];
-                or a flat-bottomed bin: half_angle = 90, width (bin width or diameter), bin_height, no height
-[[walls]]       extra walls: type = "plane" (point, normal) | "segment" (a, b: 2D) | "revolved" (a, b: (r, z), 3D)
-[fill]          bottom [d_max], top [as needed], radius [wall radius − d_max], velocity [0] (vertical),
+[hopper]        geometry ["wedge" in 2D, "cone" in 3D; "wedge" in 3D is the slot hopper], half_angle (°), outlet (slot
+                width in a wedge, diameter in a cone), height (converging section), bin_height [0]; or a
+                flat-bottomed bin: half_angle = 90, width (bin width or diameter), bin_height, no height;
+                3D wedge only: depth (m, the slot's length along y; required), depth_boundary ["periodic" | "walls"]
+                (a periodic depth holds at least MIN_PERIODIC_CELLS cells of d_max + run.skin)
+[[walls]]       extra walls: type = "plane" (point, normal) | "segment" (a, b: 2D) | "extruded" (a, b: (x, z), 3D,
+                extruded along y) | "revolved" (a, b: (r, z), 3D)
+[fill]          bottom [d_max], top [as needed], radius [wall radius − d_max; in a 3D wedge the half-width of the
+                box, which spans the depth], velocity [0] (vertical),
                 solid_fraction [0.2 in 3D, 0.3 in 2D: how loosely the particles are placed before they fall],
                 settle_steps (fixed) or ke_threshold [1e-4] and settle_time_max [10 free-fall times]
 [run]           dt or steps_per_collision [20], skin [0.2 d_max, at most d_max], discharge_time or discharge_steps,
@@ -50,6 +62,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from hopper.dem import measure
+from hopper.dem.cells import MIN_PERIODIC_CELLS
 from hopper.dem.history import POOL_GROWTH, row_width
 from hopper.dem.contact import (DASHPOT_ONSETS, FRICTION_LIMITS, TANGENTIAL_HISTORIES, TORQUE_ARMS, ContactLaw,
                                 angular_frequencies, collision_time_eq13_2)
@@ -78,8 +91,14 @@ MIN_DISCHARGE_CHUNKS = 10
 SETTLE_FREE_FALL_TIMES = 10.0
 #: largest integer a scene may hold (TOML's own limit)
 MAX_INT = 2**63 - 1
-#: the kernels keep a particle's nearby walls in a 64-bit mask (63 walls), less the hopper's own (at most 5)
+#: the kernels keep a particle's nearby walls in a 64-bit mask (63 walls)
+MAX_WALLS = 63
+#: ... less the hopper's own (at most 5; 7 in a 3D wedge with walled depth, which leaves 56)
 MAX_EXTRA_WALLS = 58
+#: hopper.geometry: the DEM's vocabulary is the design's (hopper.scene): plane flow is a "wedge"
+GEOMETRIES = ("cone", "wedge")
+#: hopper.depth_boundary of a 3D wedge
+DEPTH_BOUNDARIES = ("periodic", "walls")
 #: run.dashpot_velocity: the velocity the dashpots and the contact histories see (hopper.dem.integrate.advance)
 DASHPOT_VELOCITIES = ("predicted", "half_step")
 
@@ -90,7 +109,7 @@ _KEYS = {
                 "tangential_damping_ratio", "hertz", "hertz_reference_speed", "rolling_friction",
                 "rolling_stiffness_ratio", "rolling_damping_ratio", "friction_limit", "dashpot_onset", "torque_arm",
                 "tangential_history"},
-    "hopper": {"half_angle", "outlet", "height", "bin_height", "width"},
+    "hopper": {"geometry", "half_angle", "outlet", "height", "bin_height", "width", "depth", "depth_boundary"},
     "fill": {"bottom", "top", "radius", "velocity", "solid_fraction", "settle_steps", "ke_threshold",
              "settle_time_max"},
     "run": {"dt", "steps_per_collision", "skin", "discharge_time", "discharge_steps", "reinsert", "remove_below",
@@ -234,8 +253,40 @@ class Scene:
     fill: dict
     run: dict
     measure: dict
+    geometry: str = "cone"
+    depth: float | None = None
+    depth_boundary: str | None = None
 
     # ---------------------------------------------------------------- geometry
+    @property
+    def plane_flow(self) -> bool:
+        """A wedge (plane flow): 2D discs, or 3D spheres in a slot hopper."""
+        return self.geometry == "wedge"
+
+    @property
+    def plane_depth(self) -> float | None:
+        """The depth the plane-flow areas, volumes and rates are taken over (m): hopper.depth in a 3D wedge, 1 in 2D
+        (per metre of depth); None in a cone (hopper.dem.measure's `depth`)."""
+        if not self.plane_flow:
+            return None
+        return self.depth if self.dim == 3 else 1.0
+
+    @property
+    def period_y(self) -> float:
+        """The period along y (m): hopper.depth for a periodic depth, else 0 (no period)."""
+        return self.depth if self.depth_boundary == "periodic" else 0.0
+
+    @property
+    def up(self) -> int:
+        """The index of the vertical axis: y (1) in 2D, z (2) in 3D."""
+        return self.dim - 1
+
+    def flow_coordinates(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(radial, height) of positions x (n, 3): radial |x| in a wedge, √(x² + y²) in a cone; height above the
+        outlet."""
+        radial = np.abs(x[:, 0]) if self.plane_flow else np.hypot(x[:, 0], x[:, 1])
+        return radial, x[:, self.up]
+
     @property
     def theta(self) -> float:
         return math.radians(self.half_angle_deg)
@@ -287,29 +338,33 @@ class Scene:
         return np.interp(height, h, r)
 
     def walls(self) -> list[Wall]:
-        """The hopper walls, then the plug across the outlet (index `plug_index`), then the extra [[walls]]."""
+        """The hopper walls (a wedge's in the flow plane: segments in 2D, extruded along y in 3D; then the two end
+        walls of a walled depth), then the plug across the outlet (index `plug_index`), then the extra [[walls]]."""
         r0, rt, H, top = 0.5 * self.outlet, self.top_radius, self.height, self.wall_top
         out: list[Wall] = []
+        up = [0.0, 0.0, 0.0]
+        up[self.up] = 1.0
+        kind = ("segment" if self.dim == 2 else "extruded") if self.plane_flow else "revolved"
         if self.flat:
-            kind = "segment" if self.dim == 2 else "revolved"
-            sides = ((-1, "left"), (1, "right")) if self.dim == 2 else ((1, ""),)
+            sides = ((-1, "left"), (1, "right")) if self.plane_flow else ((1, ""),)
             for s, side in sides:
                 tag = f"_{side}" if side else ""
                 out.append(Wall(kind, (s * r0, 0.0), (s * rt, 0.0), f"hopper.floor{tag}"))
                 out.append(Wall(kind, (s * rt, 0.0), (s * rt, top), f"hopper.bin{tag}"))
-            normal = (0.0, 1.0, 0.0) if self.dim == 2 else (0.0, 0.0, 1.0)
-            out.append(Wall("plane", (0.0, 0.0, 0.0), normal, "plug", removable=True))
-        elif self.dim == 2:
+        elif self.plane_flow:
             for s, side in ((-1, "left"), (1, "right")):
-                out.append(Wall("segment", (s * r0, 0.0), (s * rt, H), f"hopper.{side}"))
+                out.append(Wall(kind, (s * r0, 0.0), (s * rt, H), f"hopper.{side}"))
                 if self.bin_height > 0:
-                    out.append(Wall("segment", (s * rt, H), (s * rt, top), f"hopper.bin_{side}"))
-            out.append(Wall("plane", (0.0, 0.0, 0.0), (0.0, 1.0, 0.0), "plug", removable=True))
+                    out.append(Wall(kind, (s * rt, H), (s * rt, top), f"hopper.bin_{side}"))
         else:
-            out.append(Wall("revolved", (r0, 0.0), (rt, H), "hopper.cone"))
+            out.append(Wall(kind, (r0, 0.0), (rt, H), "hopper.cone"))
             if self.bin_height > 0:
-                out.append(Wall("revolved", (rt, H), (rt, top), "hopper.bin"))
-            out.append(Wall("plane", (0.0, 0.0, 0.0), (0.0, 0.0, 1.0), "plug", removable=True))
+                out.append(Wall(kind, (rt, H), (rt, top), "hopper.bin"))
+        if self.depth_boundary == "walls":
+            half = 0.5 * self.depth
+            out.append(Wall("plane", (0.0, -half, 0.0), (0.0, 1.0, 0.0), "hopper.front"))
+            out.append(Wall("plane", (0.0, half, 0.0), (0.0, -1.0, 0.0), "hopper.back"))
+        out.append(Wall("plane", (0.0, 0.0, 0.0), tuple(up), "plug", removable=True))
         return out + list(self.extra_walls)
 
     @property
@@ -450,8 +505,11 @@ class Scene:
         width = 2.0 * (self.top_radius + 2 * self.d_max)
         height = self.wall_top + 3 * self.d_max - self.run["remove_below"]
         cell = 2 * r_max + self.run["skin"]
-        cells = (max(1.0, width / cell) ** (self.dim - 1)) * max(1.0, height / cell)
-        fill_cells = (max(1.0, width / (2 * r_max)) ** (self.dim - 1)) * max(1.0, self.wall_top / (2 * r_max))
+        depth = self.depth if self.depth is not None else width  # the extent along y in 3D
+        cells = (max(1.0, width / cell) * (max(1.0, depth / cell) if self.dim == 3 else 1.0)
+                 * max(1.0, height / cell))
+        fill_cells = (max(1.0, width / (2 * r_max)) * (max(1.0, depth / (2 * r_max)) if self.dim == 3 else 1.0)
+                      * max(1.0, self.wall_top / (2 * r_max)))
         c = self.measure["cell"]
         field_size = measure.layout_size(max(1.0, _ceil(self.top_radius / c)), max(1.0, _ceil(self.wall_top / c)))
         w0, w1 = self.measure["window"]
@@ -466,8 +524,8 @@ class Scene:
         part = max(need, key=need.get)
         why = {"particles": f"particles.count = {self.count}",
                "grid": (f"cell lists for a hopper {max(self.wall_top, 2 * self.top_radius) / self.d_max:.3g} particle "
-                        "diameters across (hopper.height, hopper.bin_height, hopper.width, particles.diameter, "
-                        "run.remove_below, run.skin)"),
+                        "diameters across (hopper.height, hopper.bin_height, hopper.width, hopper.depth, "
+                        "particles.diameter, run.remove_below, run.skin)"),
                "fields": f"measure.cell = {self.measure['cell']:g} m"}[part]
         check_fits_memory(sum(need.values()), why)
 
@@ -495,12 +553,12 @@ class Scene:
     def static_overlap(self) -> dict[str, float]:
         """Estimated overlap of the contacts that carry the fill's weight, over the smallest diameter, per law [D].
 
-        Vertical stress at the bottom of the bin p = g Σm / A (A = the widest cross-section, π r_top² or 2 r_top per
-        metre of depth; the weight of the fill spread over it, as with no wall friction), one contact per particle
+        Vertical stress at the bottom of the bin p = g Σm / A (A = the widest cross-section, π r_top² in a cone,
+        2 r_top L in a 3D wedge of depth L, 2 r_top per metre of depth in 2D; the weight of the fill spread over it, as with no wall friction), one contact per particle
         cross-section, F = p d^(dim−1); linear δ = F/K, Hertz δ = (F / (K √R*))^(2/3). An order-of-magnitude
         estimate: the largest overlaps of a settled fill are 3-20 times this one (force chains)."""
         mass = float(np.sum(particle_mass(self.dim, self.radii(), self.density)))
-        area = math.pi * self.top_radius**2 if self.dim == 3 else 2.0 * self.top_radius
+        area = measure.section_area(self.top_radius, self.plane_depth)
         force = self.gravity * mass / area * self.diameter ** (self.dim - 1)
         out = {}
         for table, law, reff in (("contact", self.particle_law, 0.25 * self.diameter),
@@ -532,7 +590,7 @@ class Scene:
             need = self.count * float(np.mean(_volume(self.dim, self.radii()))) / f["solid_fraction"]
             hs = np.linspace(bottom, self.wall_top, 4001)
             width = np.minimum(self.wall_radius(hs) - 0.5 * self.d_max, radius)
-            area = np.pi * width**2 if self.dim == 3 else 2.0 * width
+            area = measure.section_area(width, self.plane_depth)
             vol = np.concatenate([[0.0], np.cumsum(0.5 * (area[1:] + area[:-1]) * np.diff(hs))])
             if not vol[-1] >= need:
                 raise InvalidInput(
@@ -562,19 +620,23 @@ class Scene:
     def system_args(self) -> dict:
         """Everything System.create needs besides the particles' positions and velocities."""
         radius, bottom, top = self.fill_region()
-        up = self.dim - 1
+        up = self.up
         gravity = np.zeros(3)
         gravity[up] = -self.gravity
         lo = np.full(3, -self.top_radius - 2 * self.d_max)
         hi = np.full(3, self.top_radius + 2 * self.d_max)
         lo[up] = self.run["remove_below"] - self.d_max
         hi[up] = self.wall_top + 2 * self.d_max
+        if self.depth is not None:  # a periodic box spans one period
+            lo[1], hi[1] = -0.5 * self.depth, 0.5 * self.depth
         reinsert_box = None
         if self.run["reinsert"]:
             # put leaving particles back in the top tenth of the pour region, inside the walls there (the wall
             # radius grows with height, so the bottom of the band is its narrowest place)
             low = top - 0.1 * (top - bottom)
             reinsert_box = (min(radius, float(self.wall_radius(low)) - 0.5 * self.d_max), low, top)
+            if self.depth is not None:
+                reinsert_box += (self.depth,)
         insert_velocity = np.zeros(3)
         insert_velocity[up] = self.fill["velocity"]
         return dict(dim=self.dim, radii=self.radii(), density=self.density, walls=self.walls(),
@@ -582,7 +644,7 @@ class Scene:
                     box_lo=lo, box_hi=hi, skin=self.run["skin"], outlet_level=0.0,
                     remove_level=self.run["remove_below"], seed=self.seed, reinsert_box=reinsert_box,
                     insert_velocity=tuple(insert_velocity), insert_every=self.run["chunk_steps"],
-                    half_step=self.run["dashpot_velocity"] == "half_step")
+                    half_step=self.run["dashpot_velocity"] == "half_step", period_y=self.period_y)
 
     def build(self, refresh: bool = True) -> System:
         """Particles poured at random (no overlap) into the fill region, at rest or with fill.velocity (with
@@ -591,9 +653,9 @@ class Scene:
         radius, bottom, top = self.fill_region()
         rng = np.random.default_rng(self.seed + 1)
         pos = random_fill(self.dim, args["radii"], radius, bottom, top, pack(args["walls"]), self.profile(), rng,
-                          key="fill")
+                          key="fill", depth=self.depth or 0.0, periodic=self.period_y > 0)
         vel = np.zeros((self.count, 3))
-        vel[:, self.dim - 1] = self.fill["velocity"]
+        vel[:, self.up] = self.fill["velocity"]
         return System.create(positions=pos, velocities=vel, refresh=refresh, **args)
 
     def to_dict(self) -> dict:
@@ -658,12 +720,12 @@ def _extra_wall(w: dict, k: int, dim: int) -> Wall:
     kind = w.get("type")
     if kind == "plane":
         keys, n = ("point", "normal"), 3
-    elif kind in ("segment", "revolved"):
+    elif kind in ("segment", "extruded", "revolved"):
         if (kind == "segment") != (dim == 2):
             raise InvalidInput(f"{name}.type = {kind!r} does not fit scene.dimension = {dim}")
         keys, n = ("a", "b"), 2
     else:
-        raise InvalidInput(f"{name}.type must be plane, segment or revolved, got {kind!r}")
+        raise InvalidInput(f"{name}.type must be plane, segment, extruded or revolved, got {kind!r}")
     for key in keys:
         if key not in w:
             raise InvalidInput(f"missing key {name}.{key} (a {kind} needs {' and '.join(keys)})")
@@ -680,6 +742,29 @@ def _blocks_outlet(wall: Wall, r0: float, d_min: float) -> bool:
         run = run + 1 if wall_distance(row, s, 0.0, 0.0)[0] > 0.5 * d_min else 0
         best = max(best, run)
     return best * (xs[1] - xs[0]) < d_min
+
+
+def _geometry(ho: dict, dim: int, d_max: float) -> tuple[str, float | None, str | None]:
+    """(geometry, depth, depth_boundary) of the [hopper] table: a 3D wedge needs hopper.depth (and may say
+    hopper.depth_boundary); the other geometries take neither."""
+    geometry = _choice(ho, "hopper", "geometry", GEOMETRIES, "cone" if dim == 3 else "wedge")
+    if dim == 2 and geometry != "wedge":
+        raise InvalidInput(f"hopper.geometry = {geometry!r}: discs (scene.dimension = 2) flow in a plane, the "
+                           "geometry is \"wedge\"")
+    if dim == 2 or geometry == "cone":
+        for key in ("depth", "depth_boundary"):
+            if key in ho:
+                raise InvalidInput(f"hopper.{key} is only for a 3D wedge (scene.dimension = 3, hopper.geometry = "
+                                   f"\"wedge\"){'; 2D is per metre of depth' if dim == 2 else ''}")
+        return geometry, None, None
+    if "depth" not in ho:
+        raise InvalidInput("missing key hopper.depth (a 3D wedge's length along the slot, m)")
+    depth = _num(ho, "hopper", "depth", pos=True)
+    boundary = _choice(ho, "hopper", "depth_boundary", DEPTH_BOUNDARIES, "periodic")
+    if boundary == "walls" and depth <= d_max:
+        raise InvalidInput(f"hopper.depth = {depth:g} m must be longer than the largest particle ({d_max:g} m) "
+                           "between its end walls")
+    return geometry, depth, boundary
 
 
 def scene_from_dict(data: dict) -> Scene:
@@ -733,11 +818,13 @@ def scene_from_dict(data: dict) -> Scene:
         width = None
     if outlet <= d_max:
         raise InvalidInput(f"hopper.outlet = {outlet:g} m must be wider than the largest particle ({d_max:g} m)")
+    geometry, depth, depth_boundary = _geometry(ho, dim, d_max)
     walls_in = data.get("walls", [])
     if not isinstance(walls_in, list):
         raise InvalidInput("[[walls]] must be an array of tables")
-    if len(walls_in) > MAX_EXTRA_WALLS:
-        raise InvalidInput(f"[[walls]]: at most {MAX_EXTRA_WALLS} extra walls, got {len(walls_in)}")
+    most = min(MAX_EXTRA_WALLS, MAX_WALLS - 7) if depth_boundary == "walls" else MAX_EXTRA_WALLS
+    if len(walls_in) > most:
+        raise InvalidInput(f"[[walls]]: at most {most} extra walls, got {len(walls_in)}")
     extra = tuple(_extra_wall(w, k, dim) for k, w in enumerate(walls_in))
     for k, w in enumerate(extra):
         if _blocks_outlet(w, 0.5 * outlet, diameter * (1 - dispersity)):
@@ -775,6 +862,13 @@ def scene_from_dict(data: dict) -> Scene:
     if run["skin"] > d_max:
         raise InvalidInput(f"run.skin = {run['skin']:g} m must not exceed the largest particle diameter "
                            f"({d_max:g} m): the neighbour lists grow as the skin cubed")
+    if depth_boundary == "periodic":
+        shortest = MIN_PERIODIC_CELLS * (d_max + run["skin"])
+        if depth < shortest:
+            raise InvalidInput(
+                f"hopper.depth = {depth:g} m is too short for a periodic depth: the cell list needs at least "
+                f"{MIN_PERIODIC_CELLS} cells of d_max + run.skin along it, {shortest:g} m "
+                f"({shortest / diameter:.3g} d)")
     me = _table(data, "measure")
     window = me.get("window", [0.1, 0.6])
     top = math.inf if run["reinsert"] else 1.0
@@ -794,7 +888,8 @@ def scene_from_dict(data: dict) -> Scene:
         "blocks": _int(me, "measure", "blocks", 8, minimum=2),
     }
     scene = Scene(copy.deepcopy(data), dim, seed, gravity, count, diameter, dispersity, density, law, wall_law,
-                  hertz_speed, half, width, outlet, height, bin_height, extra, fill, run, meas)
+                  hertz_speed, half, width, outlet, height, bin_height, extra, fill, run, meas, geometry, depth,
+                  depth_boundary)
     scene.smallest_mass()  # a usable particle mass
     scene.check_memory()  # before anything of the size of the run is allocated
     scene.fill_region()  # validates the fill against the walls

@@ -86,7 +86,9 @@ def sigint_deferred() -> Iterator[_Stop]:
 
 @dataclass(frozen=True)
 class DemResult:
-    """What a DEM hopper run measured. Rates in kg/s (3D) or kg/s per metre of depth (2D); times in s.
+    """What a DEM hopper run measured. Rates in kg/s (a cone) or kg/s per metre of depth (a wedge: 2D, or a 3D slot
+    hopper, whose discharged mass is divided by hopper.depth); times in s; discharged_mass likewise in kg or kg per
+    metre of depth.
 
     mass_flow_rate and its error are None unless `status` is "measured"; `reason` says why (clogged, stalled,
     window not reached, too few samples), `run_end` how the run stopped. `beverloo` holds the Beverloo rates
@@ -202,9 +204,11 @@ class Simulation:
         lost = int(a["tally"][K.REMOVED_COUNT])
         live = s.in_play()
         x, rad = a["x"][live], a["rad"][live]
-        h = x[:, sc.dim - 1]
-        radial = np.hypot(x[:, 0], x[:, 1]) if sc.dim == 3 else np.abs(x[:, 0])
-        outside = int(np.count_nonzero((h < 0) | (radial - rad > sc.wall_radius(np.clip(h, 0.0, sc.wall_top)))))
+        radial, h = sc.flow_coordinates(x)
+        out = (h < 0) | (radial - rad > sc.wall_radius(np.clip(h, 0.0, sc.wall_top)))
+        if sc.depth_boundary == "walls":
+            out |= np.abs(x[:, 1]) - rad > 0.5 * sc.depth
+        outside = int(np.count_nonzero(out))
         if lost or outside:
             raise DemRunFailed(
                 f"{lost + outside} of {sc.count} particles passed through the plug or the walls while the fill "
@@ -231,7 +235,7 @@ class Simulation:
         self.crossed0 = float(a["tally"][K.CROSSED_MASS])
         self.removed0 = float(a["tally"][K.REMOVED_COUNT])
         self.bulk_fraction = measure.bulk_solid_fraction(a["x"], a["rad"], a["active"], sc.dim, *sc.section(),
-                                                         sc.diameter)
+                                                         sc.diameter, depth=sc.plane_depth)
         if self.bulk_fraction is not None and self.bulk_fraction > 1.0:
             raise DemRunFailed(f"the settled fill has a solid fraction of {self.bulk_fraction:.3g} > 1: the "
                                "contacts are far too soft; stiffen contact.stiffness")
@@ -259,7 +263,7 @@ class Simulation:
         acc = self.epochs.get(epoch)
         if acc is None:
             acc = self.epochs[epoch] = np.zeros(self.layout["size"])
-        measure.sample(a["x"], a["v"], a["rad"], a["mass"], a["active"], sc.dim, self.layout["cell"],
+        measure.sample(a["x"], a["v"], a["rad"], a["mass"], a["active"], sc.dim, sc.plane_flow, self.layout["cell"],
                        self.layout["nr"], self.layout["nh"], *sc.section(), sc.measure["band"], acc)
 
     def _stalled(self) -> bool:
@@ -277,8 +281,7 @@ class Simulation:
         flat-bottomed bin or on shallow walls, lies beside the opening.)"""
         sc, a = self.scene, self.system.arrays
         x = a["x"][self.system.in_play()]
-        h = x[:, sc.dim - 1]
-        radial = np.hypot(x[:, 0], x[:, 1]) if sc.dim == 3 else np.abs(x[:, 0])
+        radial, h = sc.flow_coordinates(x)
         return bool(np.any((radial < 0.5 * sc.outlet) & (h >= 0) & (h < sc.outlet)))
 
     def _discharge_over(self) -> bool:
@@ -416,6 +419,10 @@ class Simulation:
         ended = self.stop if self.stop in (CLOGGED, STALLED) else WINDOW_NOT_REACHED
         rate = measure.discharge_rate(np.array(self.series_t), np.array(self.series_m), self.m0, meas["window"],
                                       meas["blocks"], ended)
+        per_depth = sc.depth if sc.depth is not None else 1.0  # a 3D wedge's rate per metre of depth
+        if rate["rate"] is not None:
+            rate["rate"] /= per_depth
+            rate["error"] /= per_depth
         acc = self.window_fields()
         if meas["fields"]:
             pattern = measure.flow_pattern(acc, self.layout, meas["mass_flow_threshold"])
@@ -429,12 +436,12 @@ class Simulation:
         for k, half in ((measure.BEVERLOO_K_RANGE[1], math.pi / 2), (measure.BEVERLOO_K_RANGE[0], math.pi / 2),
                         (measure.BEVERLOO_K_RANGE[1], sc.theta)):
             if self.bulk_fraction is None:
-                b = measure.beverloo(sc.dim, 0.0, sc.gravity, sc.outlet, sc.diameter, k, half)
+                b = measure.beverloo(sc.plane_flow, 0.0, sc.gravity, sc.outlet, sc.diameter, k, half)
                 b.update(mass_flow_rate=None, applies=False,
                          reason="the bulk solid fraction of the fill could not be measured (the section has no "
                                 "core one particle diameter from the walls)")
             else:
-                b = measure.beverloo(sc.dim, self.bulk_fraction * sc.density, sc.gravity, sc.outlet, sc.diameter, k,
+                b = measure.beverloo(sc.plane_flow, self.bulk_fraction * sc.density, sc.gravity, sc.outlet, sc.diameter, k,
                                      half)
             bev.append(b)
         ts, td = self.timers["settle"], self.timers["discharge"]
@@ -452,9 +459,9 @@ class Simulation:
             settle_particle_steps_per_second=_rate(ts[2], ts[0]),
             discharge_particle_steps_per_second=_rate(td[2], td[0]),
             wall_time=wall, steps=s.step, dt=s.dt, collision_time=self.tc, particles=sc.count,
-            discharged_mass=self.series_m[-1] if self.series_m else 0.0,
+            discharged_mass=self.series_m[-1] / per_depth if self.series_m else 0.0,
             discharged_fraction=self.discharged_fraction(),
-            scene=sc.to_dict(), fields=measure.fields(acc, self.layout, sc.dim) if meas["fields"] else None)
+            scene=sc.to_dict(), fields=measure.fields(acc, self.layout, depth=sc.plane_depth) if meas["fields"] else None)
 
     # ------------------------------------------------------------------ checkpoint
     def state_dict(self) -> dict[str, np.ndarray]:

@@ -1,11 +1,13 @@
 """Particle snapshots as extended XYZ (one file per frame), which OVITO and ParaView open directly.
 
 Columns: species, position (3), velocity (3), angular velocity (3), radius, id. The comment line carries the
-time, the step and `pbc="F F F"` (no periodic boundaries)."""
+time, the step and `pbc="F F F"` (no periodic boundaries), or for a box periodic along y (a 3D slot hopper's periodic
+depth) `pbc="F T F"` with the cell grid's box as Lattice and Origin."""
 from __future__ import annotations
 
 import numpy as np
 
+from hopper.dem.cells import PERIOD_Y
 from hopper.dem.system import System
 from hopper.files import write_text
 
@@ -16,7 +18,14 @@ def write_extxyz(path: str, system: System, time: float) -> None:
     sel = np.nonzero(a["active"] == 1)[0]
     props = "species:S:1:pos:R:3:velo:R:3:omega:R:3:radius:R:1:id:I:1"
     species = "D" if system.dim == 2 else "S"
-    lines = [str(len(sel)), f'Properties={props} Time={time:.9g} Step={system.step} pbc="F F F"']
+    g = a["g"]
+    pbc = 'pbc="F F F"'
+    if g[PERIOD_Y] > 0:
+        ext = g[4:7] / g[3]
+        ext[1] = g[PERIOD_Y]
+        pbc = (f'Lattice="{ext[0]:.8g} 0 0 0 {ext[1]:.8g} 0 0 0 {ext[2]:.8g}" '
+               f'Origin="{g[0]:.8g} {g[1]:.8g} {g[2]:.8g}" pbc="F T F"')
+    lines = [str(len(sel)), f'Properties={props} Time={time:.9g} Step={system.step} {pbc}']
     x, v, w, r = a["x"][sel], a["v"][sel], a["w"][sel], a["rad"][sel]
     for k, i in enumerate(sel):
         lines.append(f"{species} {x[k, 0]:.8g} {x[k, 1]:.8g} {x[k, 2]:.8g} {v[k, 0]:.6g} {v[k, 1]:.6g} "

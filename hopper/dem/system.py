@@ -83,13 +83,16 @@ class System(KernelState):
                skin: float, outlet_level: float = -np.inf, remove_level: float = -np.inf, seed: int = 0,
                velocities: np.ndarray | None = None, reinsert_box: tuple | None = None,
                insert_velocity=(0.0, 0.0, 0.0), insert_every: int = 1000, refresh: bool = True,
-               half_step: bool = False) -> "System":
+               half_step: bool = False, period_y: float = 0.0) -> "System":
         """A system at rest (or with `velocities`), its forces computed and its neighbour list built (unless
         `refresh` is False: then only the arrays, as a template to check a checkpoint against).
 
-        reinsert_box = (radius, bottom, top): particles that fall below remove_level are put back at random free
-        places with |x| < radius (a disc in 3D) and bottom < height < top, moving at insert_velocity.
-        half_step: the dashpots and histories see the half-step velocity (LAMMPS) instead of the prediction."""
+        reinsert_box = (radius, bottom, top) or (radius, bottom, top, depth): particles that fall below remove_level
+        are put back at random free places with |x| < radius (a disc in 3D; with a depth, the box |y| < depth/2)
+        and bottom < height < top, moving at insert_velocity.
+        half_step: the dashpots and histories see the half-step velocity (LAMMPS) instead of the prediction.
+        period_y > 0: the box is periodic along y with that period (box_lo[1] = −period_y/2, box_hi[1] = period_y/2;
+        hopper.dem.cells.grid)."""
         n = len(radii)
         if len(walls) > 63:
             raise InvalidInput("walls: at most 63 walls (the kernels keep a particle's nearby walls in a 64-bit mask)")
@@ -114,7 +117,7 @@ class System(KernelState):
         sim[K.HALF_STEP] = 1.0 if half_step else 0.0
         ins = np.zeros(6)
         if reinsert_box is not None:
-            ins[:3] = reinsert_box
+            ins[:len(reinsert_box)] = reinsert_box
         lo = np.asarray(box_lo, float).copy()
         hi = np.asarray(box_hi, float).copy()
         if dim == 2:
@@ -136,7 +139,7 @@ class System(KernelState):
             ph=ph, pfree=pfree, wmask=np.zeros(n, np.int64),
             wslot=np.full((n, packed_walls.shape[0]), NO_ROW, np.int32), wph=wph, wfree=wfree, walls=packed_walls,
             pp=np.array(particle_law.packed()), pw=np.array(wall_law.packed()), sim=sim,
-            g=grid(lo, hi, 2.0 * float(rad.max()) + skin, dim), ins=ins, cnt=cnt, tally=np.zeros(K.TALLY_SIZE),
+            g=grid(lo, hi, 2.0 * float(rad.max()) + skin, dim, period_y), ins=ins, cnt=cnt, tally=np.zeros(K.TALLY_SIZE),
             rng=np.array([(seed * 0x9E3779B97F4A7C15 + 1) % 2**64], np.uint64))
         system = cls(dim, arrays)
         if refresh:
@@ -155,7 +158,8 @@ class System(KernelState):
         a = self.arrays
         a["ph"], a["pfree"], a["wph"], a["wfree"] = K.compute_forces(
             a["x"], v, w, f, tq, a["rad"], a["mass"], a["active"], a["nb_start"], a["nb_j"], a["nb_slot"], a["ph"],
-            a["pfree"], a["wmask"], a["wslot"], a["wph"], a["wfree"], a["walls"], a["pp"], a["pw"], a["sim"], a["cnt"])
+            a["pfree"], a["wmask"], a["wslot"], a["wph"], a["wfree"], a["walls"], a["pp"], a["pw"], a["sim"], a["g"],
+            a["cnt"])
 
     def advance(self, nsteps: int) -> None:
         """Advance nsteps steps in compiled code, one kernel call per neighbour-list rebuild (K.advance returns after

@@ -1,13 +1,15 @@
-"""Walls: planes, line segments (2D, extruded along z) and segments revolved about the z axis (3D: cone, cylinder,
-annulus). Walls are static and rigid; a particle touches a wall when its centre is closer than its radius.
+"""Walls: planes, line segments (2D, extruded along z), segments in the x–z plane extruded along y (3D slot
+hoppers) and segments revolved about the z axis (3D: cone, cylinder, annulus). Walls are static and rigid; a particle touches a wall when its centre is closer than its radius.
 
 DEM scene frame: the outlet is centred on the origin, the axis is vertical (y up for 2D discs, z up for 3D
-spheres); the virtual apex of a hopper of half-angle θ_w and outlet radius r_0 is at height −r_0/tan θ_w.
+spheres; in a 3D slot hopper x is across the slot and y along it); the virtual apex of a hopper of half-angle θ_w and outlet radius r_0 is at height −r_0/tan θ_w.
 
 Packed wall row (float64, WALL_SIZE): [type, enabled, a0, a1, a2, b0, b1, b2]
   PLANE:     point a, unit normal b (the side the particles are on); signed distance, one-sided.
   SEGMENT:   end points a, b in the x–y plane (2D scenes); distance to the segment, two-sided.
   REVOLVED:  meridian end points (r, z) = (a0, a1), (b0, b1), revolved about z; distance to that surface.
+  EXTRUDED:  end points (x, z) = (a0, a1), (b0, b1) in the x–z plane (3D), extruded along y; distance to that flat
+             strip, two-sided (the 2D SEGMENT's law in the flow plane of a 3D wedge).
 """
 from __future__ import annotations
 
@@ -20,14 +22,17 @@ import numpy as np
 from hopper.errors import InvalidInput
 from hopper.validation import finite
 
-PLANE, SEGMENT, REVOLVED = 0, 1, 2
+PLANE, SEGMENT, REVOLVED, EXTRUDED = 0, 1, 2, 3
+#: the kinds of the packed row
+KINDS = {"plane": PLANE, "segment": SEGMENT, "revolved": REVOLVED, "extruded": EXTRUDED}
 WALL_SIZE = 8
 
 
 @dataclass(frozen=True)
 class Wall:
-    """A wall: kind 'plane' (a = point, b = normal), 'segment' (2D, a and b end points) or 'revolved' (3D,
-    a = (r, z) and b = (r, z) of a meridian segment). `name` is for messages and snapshots; `removable` marks the
+    """A wall: kind 'plane' (a = point, b = normal), 'segment' (2D, a and b end points), 'extruded' (3D, a = (x, z)
+    and b = (x, z) end points in the x–z plane, extruded along y) or 'revolved' (3D, a = (r, z) and b = (r, z) of a
+    meridian segment). `name` is for messages and snapshots; `removable` marks the
     plug that is taken away to open the outlet."""
 
     kind: str
@@ -37,8 +42,8 @@ class Wall:
     removable: bool = False
 
     def __post_init__(self) -> None:
-        if self.kind not in ("plane", "segment", "revolved"):
-            raise InvalidInput(f"{self.name}.type must be plane, segment or revolved, got {self.kind!r}")
+        if self.kind not in KINDS:
+            raise InvalidInput(f"{self.name}.type must be plane, segment, extruded or revolved, got {self.kind!r}")
         for label, p in (("a", self.a), ("b", self.b)):
             for k, c in enumerate(p):
                 finite(f"{self.name}.{label}[{k}]", c)
@@ -51,7 +56,7 @@ class Wall:
 
     def packed(self) -> np.ndarray:
         row = np.zeros(WALL_SIZE)
-        row[0] = {"plane": PLANE, "segment": SEGMENT, "revolved": REVOLVED}[self.kind]
+        row[0] = KINDS[self.kind]
         row[1] = 1.0
         a = np.zeros(3)
         b = np.zeros(3)
@@ -96,7 +101,7 @@ def wall_reff(row, radius, x, y, z):
     `check_contact`, lammps/lammps, [C]): R* = R R_c/(R + R_c) with R_c = −2 ρ on a revolved (curved) wall, ρ the
     wall radius at the nearest point (a concave sphere of the same mean curvature; only where ρ > R, so that
 R ≤ R* < 2R), R_c = 0 (R* = R) on planes,
-    segments and the outside of a cylinder (beyond its ends, or r > ρ). Used for the rolling arm of wall contacts."""
+    segments, extruded segments and the outside of a cylinder (beyond its ends, or r > ρ). Used for the rolling arm of wall contacts."""
     if row[0] != REVOLVED:
         return radius
     r = math.sqrt(x * x + y * y)
@@ -127,6 +132,9 @@ def wall_distance(row, x, y, z):
     if kind == SEGMENT:
         d, nx, ny = _segment_2d(x, y, row[2], row[3], row[5], row[6])
         return d, nx, ny, 0.0
+    if kind == EXTRUDED:
+        d, nx, nz = _segment_2d(x, z, row[2], row[3], row[5], row[6])
+        return d, nx, 0.0, nz
     r = math.sqrt(x * x + y * y)
     d, nr, nz = _segment_2d(r, z, row[2], row[3], row[5], row[6])
     if r > 0.0:

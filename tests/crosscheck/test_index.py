@@ -25,7 +25,7 @@ def _cone_accumulator(velocity):
     n = len(x)
     layout = measure.field_layout(3, 1.0, R0 + HEIGHT * TAN_T + 1.0, HEIGHT + 1.0)
     acc = np.zeros(layout["size"])
-    measure.sample(x, v, np.full(n, 0.5), np.ones(n), np.ones(n, np.int8), 3, 1.0, layout["nr"], layout["nh"], R0,
+    measure.sample(x, v, np.full(n, 0.5), np.ones(n), np.ones(n, np.int8), 3, False, 1.0, layout["nr"], layout["nh"], R0,
                    TAN_T, HEIGHT, BAND, acc)
     return acc, layout
 
@@ -70,7 +70,7 @@ def test_a_stagnant_wall_layer_is_funnel_flow():
     mfi = measure.flow_pattern(acc, layout, index.MASS_FLOW_INDEX_THRESHOLD)["flow_pattern_metric"]
     assert mfi == 0.0 and index.flow_pattern(mfi) == index.FUNNEL
     # the stagnant layer is there in the velocity field a run writes (fields.csv), read back as the chart reads it
-    f = measure.read_fields_csv(measure.fields_csv(measure.fields(acc, layout, 3)))
+    f = measure.read_fields_csv(measure.fields_csv(measure.fields(acc, layout, depth=None)))
     for j, h in enumerate(f["h_centres"]):
         if 1.0 < h < HEIGHT - 1.0:
             outer = [i for i, r in enumerate(f["r_centres"]) if f["solid_fraction"][i, j] > 0][-1]  # the cell at the wall

@@ -22,7 +22,7 @@ def test_hopper_volume_is_the_integral_of_the_section(dim, top):
     h = np.linspace(0.0, top, 200001)
     r = r0 + np.minimum(h, height) * tan_t
     area = math.pi * r**2 if dim == 3 else 2.0 * r
-    assert scenes.hopper_volume(dim, r0, tan_t, height, top) == pytest.approx(np.trapezoid(area, h), rel=1e-9)
+    assert scenes.hopper_volume("cone" if dim == 3 else "wedge", r0, tan_t, height, top) == pytest.approx(np.trapezoid(area, h), rel=1e-9)
 
 
 @pytest.mark.parametrize("path", sorted(EXAMPLES.glob("crosscheck-*.toml")), ids=lambda p: p.name)
@@ -37,8 +37,8 @@ def test_every_half_angle_is_filled_to_the_same_height(path, half_angle):
     h_base, h_swept = scenes.fill_height(base, nu), scenes.fill_height(swept, nu)
     vol = swept.radii() ** swept.dim
     spread = 3.0 * np.std(vol) / np.mean(vol) / math.sqrt(swept.count)  # relative, of the total volume
-    total = scenes.hopper_volume(swept.dim, 0.5 * swept.outlet, math.tan(swept.theta), swept.height, h_swept)
-    section = math.pi * swept.top_radius**2 if base.dim == 3 else 2 * swept.top_radius
+    total = scenes.hopper_volume(swept.geometry, 0.5 * swept.outlet, math.tan(swept.theta), swept.height, h_swept)
+    section = 2 * swept.top_radius if swept.plane_flow else math.pi * swept.top_radius**2
     assert swept.count != base.count or half_angle == base.half_angle_deg
     assert abs(h_swept - h_base) <= spread * total / section
     assert (swept.outlet, swept.height, swept.seed, swept.particle_law) == (base.outlet, base.height, base.seed,

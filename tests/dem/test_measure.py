@@ -67,20 +67,20 @@ def test_too_few_samples_in_the_window_give_no_rate():
 
 def test_beverloo_forms():
     # 3D: C ρ √g (D − k d)^{5/2}; 2D: C_slot ρ √g (B − k d)^{3/2}
-    b = measure.beverloo(3, 1500, 9.81, 0.05, 0.002, 1.5)
+    b = measure.beverloo(False, 1500, 9.81, 0.05, 0.002, 1.5)
     assert b["mass_flow_rate"] == pytest.approx(0.58 * 1500 * math.sqrt(9.81) * 0.047**2.5)
     assert b["applies"] and b["k"] == 1.5 and not b["rose_tanaka"]
-    b = measure.beverloo(2, 2000, 1.0, 8.0, 1.0, 1.0)
+    b = measure.beverloo(True, 2000, 1.0, 8.0, 1.0, 1.0)
     assert b["mass_flow_rate"] == pytest.approx(1.03 * 2000 * 7.0**1.5)
     # Rose–Tanaka: F = (tan θ tan φ_d)^-0.35 with φ_d = 45° (Mathews et al. 2013)
-    rt = measure.beverloo(2, 2000, 1.0, 8.0, 1.0, 1.0, math.radians(20))
+    rt = measure.beverloo(True, 2000, 1.0, 8.0, 1.0, 1.0, math.radians(20))
     assert rt["rose_tanaka"] and rt["mass_flow_rate"] == pytest.approx(
         b["mass_flow_rate"] * math.tan(math.radians(20)) ** -0.35)
 
 
 def test_beverloo_does_not_apply_below_k_d():
     """An outlet not wider than k d: no rate (None, applies False) and the reason, not 0."""
-    b = measure.beverloo(2, 2000, 1.0, 1.0, 1.0, 1.5)
+    b = measure.beverloo(True, 2000, 1.0, 1.0, 1.0, 1.5)
     assert b["mass_flow_rate"] is None and not b["applies"] and "k·d" in b["reason"]
 
 
@@ -89,7 +89,7 @@ def _acc(dim, x, v, r0=3.0, tan_t=1.0, height=10.0):
     layout = measure.field_layout(dim, 1.0, 15.0, 15.0)
     acc = np.zeros(layout["size"])
     measure.sample(np.asarray(x, float), np.asarray(v, float), np.full(n, 0.5), np.ones(n), np.ones(n, np.int8),
-                   dim, 1.0, layout["nr"], layout["nh"], r0, tan_t, height, 2.0, acc)
+                   dim, dim == 2, 1.0, layout["nr"], layout["nh"], r0, tan_t, height, 2.0, acc)
     return acc, layout
 
 
@@ -161,7 +161,7 @@ def test_solid_fraction_of_a_uniform_layer():
     # radial bin [i, i+1) collects both x > 0 and x < 0)
     xs = [[sgn * (i + 0.5), j + 0.5, 0] for i in range(5) for j in range(5) for sgn in (1, -1)]
     acc, layout = _acc(2, xs, np.zeros((len(xs), 3)))
-    f = measure.fields(acc, layout, 2)
+    f = measure.fields(acc, layout, depth=1.0)
     assert np.allclose(f["solid_fraction"][:5, :5], math.pi / 4)
 
 

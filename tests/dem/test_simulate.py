@@ -109,8 +109,8 @@ def test_flat_bottomed_2d_silo_discharges_within_beverloo_slot_range():
                hopper__outlet=8.0, hopper__bin_height=200.0, run__discharge_time=60.0, measure__window=[0.1, 0.5])
     r = Simulation(sc).run()
     rho2d = r.bulk_solid_fraction * sc.density
-    lo = beverloo(2, rho2d, 1.0, 8.0, 1.0, BEVERLOO_K_RANGE[1])["mass_flow_rate"]
-    hi = beverloo(2, rho2d, 1.0, 8.0, 1.0, BEVERLOO_K_RANGE[0])["mass_flow_rate"]
+    lo = beverloo(True, rho2d, 1.0, 8.0, 1.0, BEVERLOO_K_RANGE[1])["mass_flow_rate"]
+    hi = beverloo(True, rho2d, 1.0, 8.0, 1.0, BEVERLOO_K_RANGE[0])["mass_flow_rate"]
     assert 0.7 < r.bulk_solid_fraction < 0.9
     assert 0.8 * lo <= r.mass_flow_rate <= 1.2 * hi
     assert r.flow_pattern == "funnel"
