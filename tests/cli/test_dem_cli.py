@@ -47,6 +47,33 @@ ke_threshold = 1e-3
 [run]
 discharge_time = 20.0
 """
+#: a slot hopper (3D wedge) with a periodic depth of 4 d (tests/dem/test_simulate.py's SLOT)
+TINY_SLOT = """
+[scene]
+dimension = 3
+seed = 7
+gravity = 1.0
+[particles]
+count = 500
+diameter = 1.0
+dispersity = 0.1
+density = 1.909859317102744
+[contact]
+stiffness = 2.0e4
+restitution = 0.5
+friction = 0.5
+[hopper]
+geometry = "wedge"
+half_angle = 25.0
+outlet = 6.0
+height = 10.0
+bin_height = 30.0
+depth = 4.0
+[fill]
+ke_threshold = 1e-3
+[run]
+discharge_time = 40.0
+"""
 #: TINY may take up to 2.4e7 particle-steps (settle bound 10 free-fall times); the fuzz tests refuse anything more
 FUZZ_WORK_LIMIT = 3e7
 
@@ -96,6 +123,28 @@ def test_dem_run_json_dump_and_checkpoint(scene_file, tmp_path):
 def test_dem_run_text(scene_file):
     r = run("dem", "run", scene_file)
     assert r.exit_code == 0 and "flow pattern" in r.output and "Beverloo" in r.output and "measured" in r.output
+
+
+def test_a_slot_run_gives_its_rate_per_metre_of_depth_and_resumes(tmp_path):
+    """A 3D wedge: the rate (and the discharged mass) per metre of depth, in the JSON units and the text; the
+    snapshots say the box is periodic along y; the finished checkpoint gives the result again."""
+    path = write(tmp_path / "slot.toml", TINY_SLOT)
+    dump, ck = str(tmp_path / "out"), str(tmp_path / "ck.npz")
+    r = run("dem", "run", path, "--json", "--dump", dump, "--checkpoint", ck)
+    assert r.exit_code == 0, r.output
+    data = json.loads(r.stdout)
+    check_keys(data, plane=True)
+    assert data["units"]["mass_flow_rate"] == "kg/(s·m)" and data["status"] == "measured"
+    sc = load_scene(path)
+    total = float(np.sum(scene_module.particle_mass(3, sc.radii(), sc.density)))
+    assert data["discharged_mass"] == pytest.approx(total / sc.depth, rel=0.05)  # the hopper emptied
+    frame = sorted(f for f in os.listdir(dump) if f.endswith(".xyz"))[0]
+    with open(os.path.join(dump, frame)) as fh:
+        fh.readline()
+        assert 'pbc="F T F"' in fh.readline()
+    again = run("dem", "run", path, "--checkpoint", ck)
+    assert again.exit_code == 0 and f"{data['mass_flow_rate']:.4g}" in again.output
+    assert "kg/s per m of depth" in again.output
 
 
 def test_no_rate_is_null_with_its_reason_and_exit_status_3(tmp_path):

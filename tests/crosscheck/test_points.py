@@ -20,12 +20,12 @@ def _dem(rate=0.1, error=0.002, nu=0.6, mfi=0.5, mfi_error=0.02):
             "flow_pattern_reason": "", "wall_time": 1.0, "steps": 10, "run_end": "the hopper emptied"}
 
 
-@pytest.mark.parametrize("name", ["crosscheck-cone.toml", "crosscheck-wedge.toml"])
+@pytest.mark.parametrize("name", ["crosscheck-cone.toml", "crosscheck-wedge.toml", "crosscheck-slot.toml"])
 def test_dimensionless_discharge_recovers_the_outlet_velocity(name):
     """A rate W = ν ρ_s V A_o for a chosen V gives back V/√(g D), with the rate's relative error."""
     scene = load_scene(EXAMPLES / name)
     velocity, nu = 0.31, 0.6
-    area = math.pi * scene.outlet**2 / 4 if scene.dim == 3 else scene.outlet
+    area = scene.outlet if scene.plane_flow else math.pi * scene.outlet**2 / 4  # a slot's A_o = B per metre
     rate = nu * scene.density * velocity * area
     rec = points.record(scene, _dem(rate=rate, error=0.02 * rate, nu=nu), 0.3)
     expected = velocity / math.sqrt(scene.gravity * scene.outlet)

@@ -1,8 +1,12 @@
-"""Cell-list neighbour lists equal the O(N²) definition."""
+"""Cell-list neighbour lists equal the O(N²) definition (periodic along y too)."""
+import math
+
 import numpy as np
+import pytest
 from hypothesis import given, settings, strategies as st
 
 from hopper.dem.cells import brute_force_pairs, build_neighbours, grid
+from hopper.errors import InvalidInput
 
 
 def _pairs(nb_start, nb_j):
@@ -41,3 +45,38 @@ def test_inactive_particles_are_left_out():
     want = {(int(keep[i]), int(keep[j])) for i, j in brute_force_pairs(x[keep], rad[keep], 0.2)}
     assert _pairs(nb_start, nb_j) == want
 
+
+
+@settings(max_examples=40, deadline=None)
+@given(n=st.integers(1, 300), seed=st.integers(0, 2**31), dispersity=st.floats(0, 0.5), skin=st.floats(0.01, 0.5),
+       cells=st.integers(3, 8), slack=st.floats(0.0, 0.9), density=st.floats(0.05, 1.0))
+def test_periodic_neighbours_equal_brute_force_minimum_image(n, seed, dispersity, skin, cells, slack, density):
+    """Periodic along y (any period of at least 3 cells): the cell list finds exactly the pairs within reach of the
+    nearest image, those across y = ±L/2 included."""
+    rng = np.random.default_rng(seed)
+    rad = 0.5 * (1 + dispersity * rng.uniform(-1, 1, n))
+    cell = 2 * rad.max() + skin
+    period = (cells + slack) * cell
+    side = math.sqrt(n * period / density) / period  # x and z extents for the density asked
+    x = np.column_stack([rng.uniform(0, side, n), rng.uniform(-period / 2, period / 2, n), rng.uniform(0, side, n)])
+    lo = np.array([0.0, -period / 2, 0.0])
+    hi = np.array([side, period / 2, side])
+    g = grid(lo, hi, cell, 3, period)
+    nb_start, nb_j, _, _ = build_neighbours(g, x, rad, np.ones(n, np.int8), skin)
+    pairs = [tuple(sorted(p)) for p in _pairs(nb_start, nb_j)]
+    assert len(pairs) == len(set(pairs))  # no pair twice (the stencil never meets a cell twice)
+    assert set(pairs) == brute_force_pairs(x, rad, skin, period)
+
+
+def test_a_pair_across_the_periodic_boundary_is_found_only_with_the_period():
+    x = np.array([[0.0, 1.9, 0.0], [0.0, -1.9, 0.0]])
+    rad = np.full(2, 0.5)
+    lo, hi = np.array([-2.0, -2.0, -2.0]), np.array([2.0, 2.0, 2.0])
+    for period, want in ((4.0, {(0, 1)}), (0.0, set())):
+        nb_start, nb_j, _, _ = build_neighbours(grid(lo, hi, 1.2, 3, period), x, rad, np.ones(2, np.int8), 0.2)
+        assert _pairs(nb_start, nb_j) == want == brute_force_pairs(x, rad, 0.2, period)
+
+
+def test_a_period_shorter_than_three_cells_is_refused():
+    with pytest.raises(InvalidInput, match="fewer than 3"):
+        grid(np.array([0.0, -1.0, 0.0]), np.array([5.0, 1.0, 5.0]), 1.2, 3, 2.0)

@@ -1,6 +1,7 @@
 """Scene files: the examples load; bad scenes are refused with a message naming the key; dt is checked."""
 import copy
 import glob
+import math
 import os
 import tomllib
 
@@ -10,7 +11,7 @@ from hopper.dem.scene import load_scene, scene_from_dict
 from hopper.dem.simulate import Simulation
 from hopper.errors import InvalidInput
 
-from .test_simulate import SMALL
+from .test_simulate import SLOT, SMALL, slot
 
 EXAMPLES = sorted(glob.glob(os.path.join(os.path.dirname(__file__), "..", "..", "examples", "dem-*.toml")))
 
@@ -163,3 +164,62 @@ def test_hertz_time_step_uses_the_reference_speed():
                                   contact__stiffness=1e6, wall_contact__stiffness=1e6, particles__dispersity=0.0))
     assert faster.collision_time()["t_c"] == pytest.approx(sc.collision_time()["t_c"] / 2, rel=0.02)
     assert sc.time_step() == pytest.approx(sc.collision_time()["t_c"] / 20)
+
+
+@pytest.mark.parametrize("changes, message", [
+    ({"hopper__depth": None}, "missing key hopper.depth"),
+    ({"hopper__depth": -4.0}, "hopper.depth must be positive"),
+    ({"hopper__depth_boundary": "open"}, "hopper.depth_boundary must be one of 'periodic', 'walls'"),
+    ({"hopper__geometry": "slot"}, "hopper.geometry must be one of 'cone', 'wedge'"),
+    # the cell list needs 3 cells of d_max + skin = 1.1 + 0.22 along the period: 3.96 (d = 1)
+    ({"hopper__depth": 3.9}, r"hopper.depth = 3.9 m is too short for a periodic depth.* 3.96 m \(3.96 d\)"),
+    ({"hopper__depth": 1.0, "hopper__depth_boundary": "walls"}, "hopper.depth = 1 m must be longer"),
+    ({"walls": [{"type": "segment", "a": [0, 0], "b": [1, 1]}]}, r"walls\[0\].type = 'segment'"),
+])
+def test_bad_slot_scenes_are_refused_naming_the_key(changes, message):
+    d = copy.deepcopy(SLOT)
+    for path, value in changes.items():
+        if "__" not in path:
+            d[path] = value
+            continue
+        table, key = path.split("__")
+        if value is None:
+            d[table].pop(key)
+        else:
+            d[table][key] = value
+    with pytest.raises(InvalidInput, match=message):
+        scene_from_dict(d)
+
+
+@pytest.mark.parametrize("dim, changes, key", [
+    (3, {"geometry": "cone", "depth": 4.0}, "hopper.depth"),
+    (3, {"depth_boundary": "walls"}, "hopper.depth_boundary"),  # a cone by default
+    (2, {"depth": 4.0}, "hopper.depth"),
+    (2, {"geometry": "cone"}, "hopper.geometry"),
+])
+def test_depth_keys_belong_to_the_3d_wedge_only(dim, changes, key):
+    d = copy.deepcopy(SLOT if dim == 3 else SMALL)
+    d["hopper"] = {k: v for k, v in d["hopper"].items() if k not in ("geometry", "depth")} | changes
+    with pytest.raises(InvalidInput, match=key):
+        scene_from_dict(d)
+
+
+def test_the_slot_geometry():
+    """The slot's walls are the 2D wedge's, extruded along y (with end walls at y = ±L/2 for a walled depth); the
+    plug is the plane z = 0; the geometry words are the design side's."""
+    periodic = slot(4.0)
+    walled = slot(4.0, "walls")
+    two_d = scene_from_dict(SMALL)
+    assert (periodic.geometry, periodic.plane_flow, periodic.period_y) == ("wedge", True, 4.0)
+    assert (walled.period_y, two_d.geometry, two_d.plane_flow) == (0.0, "wedge", True)
+    cone = copy.deepcopy(SLOT)
+    del cone["hopper"]["geometry"], cone["hopper"]["depth"]
+    assert (scene_from_dict(cone).geometry, scene_from_dict(cone).plane_flow) == ("cone", False)  # 3D's default
+    sides = [(w.kind, w.a, w.b) for w in periodic.walls() if w.name.startswith("hopper.")]
+    r0, rt = 3.0, 3.0 + 10.0 * math.tan(math.radians(25.0))
+    assert sides == [("extruded", (-r0, 0.0), (-rt, 10.0)), ("extruded", (-rt, 10.0), (-rt, 40.0)),
+                     ("extruded", (r0, 0.0), (rt, 10.0)), ("extruded", (rt, 10.0), (rt, 40.0))]
+    ends = [(w.kind, w.a, w.b) for w in walled.walls() if w.name in ("hopper.front", "hopper.back")]
+    assert ends == [("plane", (0.0, -2.0, 0.0), (0.0, 1.0, 0.0)), ("plane", (0.0, 2.0, 0.0), (0.0, -1.0, 0.0))]
+    plug = periodic.walls()[periodic.plug_index]
+    assert (plug.kind, plug.b) == ("plane", (0.0, 0.0, 1.0))

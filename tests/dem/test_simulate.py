@@ -1,4 +1,5 @@
-"""Whole runs of small 2D scenes: reproducibility, checkpoint-resume, Beverloo's slot range, re-insertion."""
+"""Whole runs of small 2D scenes: reproducibility, checkpoint-resume, Beverloo's slot range, re-insertion; and of a
+small 3D slot hopper (spheres in a wedge): its rate per metre of depth and its depth boundaries."""
 import copy
 import math
 
@@ -8,7 +9,8 @@ import pytest
 from hopper.dem import integrate as K
 from hopper.dem.measure import BEVERLOO_K_RANGE, beverloo
 from hopper.dem.scene import scene_from_dict
-from hopper.dem.simulate import Simulation
+from hopper.dem.simulate import MAX_OVERLAP, Simulation
+from hopper.dem.system import particle_mass
 
 # reduced units: d = 1, disc mass π/4 ρ d² = 1, g = 1, K = 2e4 m g/d
 SMALL = {
@@ -20,6 +22,29 @@ SMALL = {
     "fill": {"solid_fraction": 0.4, "ke_threshold": 1e-3},
     "run": {"discharge_time": 15.0},
 }
+
+#: a slot hopper (spheres in a wedge, 3D) in reduced units (d = m = g = 1): slot 6 d, depth 4 d, periodic
+SLOT = {
+    "scene": {"dimension": 3, "seed": 7, "gravity": 1.0},
+    "particles": {"count": 500, "diameter": 1.0, "dispersity": 0.1, "density": 6 / math.pi},
+    "contact": {"stiffness": 2.0e4, "restitution": 0.5, "friction": 0.5},
+    "wall_contact": {"friction": 0.3},
+    "hopper": {"geometry": "wedge", "half_angle": 25.0, "outlet": 6.0, "height": 10.0, "bin_height": 30.0,
+               "depth": 4.0},
+    "fill": {"ke_threshold": 1e-3},
+    "run": {"discharge_time": 40.0},
+}
+
+
+def slot(depth: float = 4.0, boundary: str = "periodic", **changes):
+    """SLOT with hopper.depth = depth (125 spheres per d of depth: the same fill height) and depth_boundary."""
+    d = copy.deepcopy(SLOT)
+    d["hopper"].update(depth=depth, depth_boundary=boundary)
+    d["particles"]["count"] = int(round(125 * depth))
+    for path, value in changes.items():
+        table, key = path.split("__")
+        d.setdefault(table, {})[key] = value
+    return scene_from_dict(d)
 
 
 def scene(**changes):
@@ -283,3 +308,34 @@ def test_the_static_overlap_estimate_is_the_scale_of_the_settled_overlaps():
     pair, wall = measure.max_overlap(a["x"], a["rad"], a["active"], a["nb_start"], a["nb_j"], a["wmask"], a["walls"])
     est = sim.scene.static_overlap()  # over the smallest diameter; max_overlap: over the pair's smaller one
     assert est["contact"] <= max(pair, wall) <= 30 * est["contact"]
+
+
+def test_the_slot_rate_per_metre_of_depth_does_not_depend_on_the_periodic_depth():
+    """A periodic depth of 4 d and of 8 d (twice the spheres, the same fill height): the same discharge rate per
+    metre of depth within two combined standard errors (the rate is W/L, the mass discharged over the depth)."""
+    a, b = (Simulation(slot(depth)).run() for depth in (4.0, 8.0))
+    assert a.status == b.status == "measured"
+    assert abs(a.mass_flow_rate - b.mass_flow_rate) < 2 * math.hypot(a.mass_flow_rate_error, b.mass_flow_rate_error)
+    # per metre of depth: the discharged mass over the depth, the same fill at either depth
+    total = float(np.sum(particle_mass(3, slot(8.0).radii(), 6 / math.pi)))
+    assert b.discharged_mass == pytest.approx(total / 8.0, rel=0.05)
+
+
+@pytest.mark.parametrize("boundary", ["walls", "periodic"])
+def test_a_slot_keeps_its_spheres_within_its_depth(boundary):
+    """Walled depth: no centre ever gets past y = ±(L/2 − R (1 − MAX_OVERLAP)) (through an end wall), at any chunk
+    of the pour and the discharge; periodic depth: every centre stays in [−L/2, L/2)."""
+    sc = slot(4.0, boundary)
+    sim = Simulation(sc)
+    worst = []
+
+    def check(_):
+        a = sim.system.arrays
+        live = a["active"] == 1
+        y, r = a["x"][live, 1], a["rad"][live]
+        if len(y):
+            worst.append(float(np.max(np.abs(y) + (r * (1 - MAX_OVERLAP) if boundary == "walls" else 0.0))))
+
+    r = sim.run(progress=check)
+    assert r.status == "measured" and r.mass_flow_rate > 0
+    assert len(worst) > 100 and max(worst) <= 0.5 * sc.depth
