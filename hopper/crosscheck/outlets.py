@@ -133,7 +133,7 @@ def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Seq
     records, _ = sweep.run_all(output, swept, setup.threshold, jobs, scheduler, say, on_point)
     pts = [{**ensemble.point([records[sweep.Run(t, s, r)] for s in setup.seeds], setup.threshold), "outlet_ratio": r}
            for t in half_angles for r in outlets]
-    geometry = "cone" if base.dim == 3 else "wedge"
+    geometry = base.geometry
     summary = {"model": "crosscheck outlets", "scene": base.name, "geometry": geometry, "engine": "hopper",
                "quick": quick, "seeds": setup.seeds, "outlets": outlets,
                "material": {k: cal[k] for k in ("phi", "phi_error", "phi_w", "phi_w_error", "bulk_density",

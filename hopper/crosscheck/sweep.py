@@ -222,7 +222,7 @@ def run_all(output: str, swept: dict[Run, Scene], threshold: float, jobs: int, s
         if saved is not None:
             records[run] = {**saved, "seed": run.seed}
     pending = [run for run in swept if run not in records]
-    plane = next(iter(swept.values())).dim == 2
+    plane = next(iter(swept.values())).plane_flow
     total = len(swept)
     say(f"crosscheck: {total} runs, {len(records)} done before, {len(pending)} to run "
         + (f"on the Dask cluster at {scheduler}" if scheduler is not None else
@@ -414,7 +414,7 @@ def summarise(base: Scene, calibration: dict, records: list[dict], threshold: fl
     theory's limit (and from the velocity limit and Arnold-McLean's closed form), the error of each discharge model
     against the DEM points in mass flow, and the points (`records`: hopper.crosscheck.ensemble.point, one per
     half-angle)."""
-    geometry = "cone" if base.dim == 3 else "wedge"
+    geometry = base.geometry
     phi, phi_e = calibration["phi"], calibration["phi_error"]
     phi_w, phi_w_e = calibration["phi_w"], calibration["phi_w_error"]
     limit = theory.mass_flow_limit(geometry, phi, phi_e, phi_w, phi_w_e)
