@@ -54,16 +54,18 @@ def mass_flow_limit(geometry: str, phi: float, phi_error: float, phi_w: float, p
 
 
 def model_errors(points: list[dict], geometry: str, phi: float, phi_w: float, outlet: float,
-                 particle_diameter: float) -> dict:
-    """RMS and max relative error of each discharge model (hopper.flow.MODELS) against the DEM points in mass flow
-    (records with a dimensionless discharge): {model: Score.to_dict()}."""
+                 particle_diameter: float, size_term: bool = True, flow_pattern: str = "mass") -> dict:
+    """RMS and max relative error of each discharge model (hopper.flow.MODELS) against the DEM points of one flow
+    pattern (records with a dimensionless discharge): {model: Score.to_dict()}. size_term: the continuum models take
+    the effective outlet D − k d (hopper.flow.size); False scores them without it (Beverloo has it in its formula)."""
     mass = [measured.MeasuredPoint(p["half_angle"], p["dimensionless_discharge"], p["source"]) for p in points
-            if p["flow_pattern"] == "mass" and p["dimensionless_discharge"] is not None]
+            if p["flow_pattern"] == flow_pattern and p["dimensionless_discharge"] is not None]
     out = {}
     for model in MODELS:
+        d = particle_diameter if size_term or model == "beverloo" else None
         try:
-            score = measured.score(model, lambda t, m=model: dimensionless(m, geometry, phi, phi_w, t, outlet,
-                                                                           particle_diameter), mass)
+            score = measured.score(model, lambda t, m=model, d=d: dimensionless(m, geometry, phi, phi_w, t, outlet, d),
+                                   mass)
         except HopperError as exc:  # the material itself is outside the model (e.g. φ_w ≥ φ)
             out[model] = {"model": model, "points_scored": 0, "points_not_applicable": len(mass),
                           "rms_relative_error": None, "max_relative_error": None, "reason": str(exc),

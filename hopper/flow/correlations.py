@@ -9,6 +9,7 @@ import math
 
 from hopper.errors import NotApplicable
 from hopper.flow.exit import dimensionless_from_centre_speed
+from hopper.flow.size import size_factor
 
 __all__ = ["NotApplicable"]  # re-exported: the models raise it
 
@@ -114,12 +115,8 @@ def beverloo(
     """
     if particle_diameter is None:
         raise NotApplicable("beverloo needs the particle diameter (--particle-diameter)")
-    ratio = 1.0 - k * particle_diameter / outlet
-    if ratio <= 0.0:
-        raise NotApplicable(
-            f"beverloo: the outlet {outlet:g} m is not wider than k·d = {k * particle_diameter:g} m (no flow predicted)"
-        )
+    size = size_factor(m, outlet, particle_diameter, k)  # (1 − k d/D)^(m + 3/2), hopper.flow.size
     factor = rose_tanaka_factor(theta_w, stagnant_angle)
     if m == 1:
-        return 4.0 * BEVERLOO_C_CIRCULAR / math.pi * ratio**2.5 * factor
-    return BEVERLOO_C_SLOT * ratio**1.5 * factor
+        return 4.0 * BEVERLOO_C_CIRCULAR / math.pi * size * factor
+    return BEVERLOO_C_SLOT * size * factor

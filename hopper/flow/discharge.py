@@ -17,6 +17,10 @@ Where each model applies:
   bound, because the plane-flow criterion is not known (docs/reference.md §3.3 [N]).
 * hourglass: smooth-wall theory; needs K = (1+sin φ)/(1−sin φ) > 3/2 (cone) or > 2 (wedge); ignores φ_w.
 * beverloo: needs the particle diameter and an outlet wider than k d.
+
+Size: with the particle diameter, `mcjs`, hour-glass and Johanson take the effective outlet D − k d (cone) or B − k d
+(slot), k = 1.5 by default as for Beverloo (hopper.flow.size, docs/reference.md §4.8); every result says whether it
+did (`size_term`) and with which k (`annulus_k`).
 """
 import functools
 import math
@@ -25,7 +29,7 @@ from dataclasses import dataclass
 
 from hopper import defaults, validation
 from hopper.errors import InvalidInput, NoRadialField
-from hopper.flow import MODELS, correlations, mcjs
+from hopper.flow import MODELS, correlations, mcjs, size
 from hopper.flow.correlations import NotApplicable
 from hopper.flow.exit import rates
 
@@ -65,17 +69,14 @@ def _field_or_not_applicable(model: str, phi, phi_w, half_angle, geometry):
         raise NotApplicable(f"{model} does not apply (not a mass-flow hopper): {exc}") from None
 
 
-def passes(outlet: float | None, particle_diameter: float | None) -> None:
+def passes(outlet: float | None, particle_diameter: float | None, k: float = correlations.BEVERLOO_K_SPHERES) -> None:
     """Raise NotApplicable, for every model, where the particles cannot pass the outlet: an outlet (m) not wider than
-    Beverloo's empty annulus k d (k = 1.5 for spheres, hopper.flow.correlations.BEVERLOO_K_SPHERES, docs/reference.md
-    §4.1), where Beverloo predicts no flow; the other models know nothing of the particle size and would give a
-    rate. Unchecked without the particle diameter."""
+    Beverloo's empty annulus k d (hopper.flow.size.effective_fraction; k = 1.5 for spheres by default,
+    docs/reference.md §4.1), where Beverloo predicts no flow and the size term leaves no effective outlet.
+    Unchecked without the particle diameter."""
     if outlet is None or particle_diameter is None:
         return
-    k = correlations.BEVERLOO_K_SPHERES
-    if outlet <= k * particle_diameter:
-        raise NotApplicable(f"the outlet {outlet:g} m is not wider than k·d = {k * particle_diameter:g} m (Beverloo's "
-                            f"empty annulus, k = {k:g}): the particles cannot pass, no model gives a rate")
+    size.effective_fraction(outlet, particle_diameter, k)
 
 
 def check_inputs(geometry: str, phi: float, phi_w: float, half_angle: float) -> tuple[str, float, float, float]:
@@ -94,8 +95,11 @@ def dimensionless(
     half_angle: float,
     outlet: float | None = None,
     particle_diameter: float | None = None,
+    annulus_k: float = correlations.BEVERLOO_K_SPHERES,
 ) -> float:
-    """Dimensionless discharge V/√(g D) of `model` (degrees in). Raises NotApplicable or InvalidInput."""
+    """Dimensionless discharge V/√(g D) of `model` (degrees in; V over the real outlet area). With the particle
+    diameter (m) and the outlet (m), the continuum models take the size term (1 − k d/D)^(m + 3/2), k = annulus_k
+    (hopper.flow.size; Beverloo has it in its formula). Raises NotApplicable or InvalidInput."""
     if model not in MODELS:
         raise InvalidInput(f"model must be one of {', '.join(MODELS)}, got {model!r}")
     geometry, phi, phi_w, half_angle = check_inputs(geometry, phi, phi_w, half_angle)
@@ -103,19 +107,22 @@ def dimensionless(
         outlet = validation.length("outlet", outlet)
     if particle_diameter is not None:
         particle_diameter = validation.length("particle_diameter", particle_diameter)
+    annulus_k = size.annulus_k(annulus_k)
     m, theta_w = M_OF[geometry], math.radians(half_angle)
-    passes(outlet, particle_diameter)
+    passes(outlet, particle_diameter, annulus_k)
+    if model == "beverloo":
+        if outlet is None:
+            raise NotApplicable("beverloo needs the outlet size")
+        return correlations.beverloo(m, theta_w, outlet, particle_diameter, annulus_k)
+    scale = 1.0 if outlet is None or particle_diameter is None else size.size_factor(m, outlet, particle_diameter,
+                                                                                     annulus_k)
     if model == "mcjs":
         field = _field_or_not_applicable(model, phi, phi_w, half_angle, geometry)
-        return mcjs.dimensionless_discharge(mcjs.coefficients_from_field(field))
+        return scale * mcjs.dimensionless_discharge(mcjs.coefficients_from_field(field))
     if model == "johanson":
         _field_or_not_applicable(model, phi, phi_w, half_angle, geometry)
-        return correlations.johanson(m, theta_w)
-    if model == "hourglass":
-        return correlations.hourglass(m, math.radians(phi), theta_w)
-    if outlet is None:
-        raise NotApplicable("beverloo needs the outlet size")
-    return correlations.beverloo(m, theta_w, outlet, particle_diameter)
+        return scale * correlations.johanson(m, theta_w)
+    return scale * correlations.hourglass(m, math.radians(phi), theta_w)
 
 
 @dataclass(frozen=True)
@@ -138,6 +145,12 @@ class DischargeResult:
     reason: str | None
     seconds: float
     caveats: tuple[str, ...] = ()
+    annulus_k: float = correlations.BEVERLOO_K_SPHERES
+
+    @property
+    def size_term(self) -> str:
+        """Whether the rate has the size term D − k d, with which k (hopper.flow.size)."""
+        return size.describe(self.particle_diameter_m, self.annulus_k)
 
     @property
     def applies(self) -> bool:
@@ -155,6 +168,8 @@ class DischargeResult:
             "outlet": self.outlet_m,
             "density": self.density_kg_m3,
             "particle_diameter": self.particle_diameter_m,
+            "annulus_k": self.annulus_k if self.particle_diameter_m is not None else None,
+            "size_term": self.size_term,
             "gravity": self.gravity_m_s2,
             "dimensionless_discharge": self.dimensionless_discharge,
             "mass_flow_rate": self.mass_flow_rate_kg_s,
@@ -178,15 +193,18 @@ def discharge(
     density: float = defaults.BULK_DENSITY,
     particle_diameter: float | None = None,
     g: float = defaults.GRAVITY,
+    annulus_k: float = correlations.BEVERLOO_K_SPHERES,
 ) -> DischargeResult:
-    """Predict the discharge of one model; rates from V/√(g D) by hopper.flow.exit.rates."""
+    """Predict the discharge of one model; rates from V/√(g D) by hopper.flow.exit.rates; the size term with k =
+    annulus_k where the particle diameter is given (`dimensionless`)."""
     outlet = validation.length("outlet", outlet)
     density = validation.bulk_density(density)
     g = validation.gravity(g)
+    annulus_k = size.annulus_k(annulus_k)
     geometry, phi, phi_w, half_angle = check_inputs(geometry, phi, phi_w, half_angle)
     start = time.perf_counter()
     try:
-        value = dimensionless(model, geometry, phi, phi_w, half_angle, outlet, particle_diameter)
+        value = dimensionless(model, geometry, phi, phi_w, half_angle, outlet, particle_diameter, annulus_k)
         mass, volume = rates(M_OF[geometry], value, outlet, density, g)
         reason = None
     except NotApplicable as exc:
@@ -195,7 +213,7 @@ def discharge(
     caveat = steep_wall_caveat(half_angle) if value is not None else None
     return DischargeResult(
         model, geometry, phi, phi_w, half_angle, outlet, density, particle_diameter, g,
-        value, mass, volume, reason, time.perf_counter() - start, (caveat,) if caveat else (),
+        value, mass, volume, reason, time.perf_counter() - start, (caveat,) if caveat else (), annulus_k,
     )
 
 
