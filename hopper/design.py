@@ -14,7 +14,9 @@ Model choice, per question:
   bottom (half-angle 90°) always holds a stagnant zone: funnel flow.
 * discharge: the closed forms (hour-glass, Johanson, Beverloo) and `mcjs` (the radial field with inertia, a few ms),
   in mass flow; in funnel flow only Beverloo, whose flat-bottom form holds there; none where the particles cannot
-  pass the outlet (≤ k d) or are not denser than the fluid.
+  pass the outlet (≤ k d) or are not denser than the fluid. It leads with the recommended one, the model with the
+  smallest measured error against the DEM evidence for the scene, with its band (hopper.flow.recommend), whose rate
+  the regime checks take.
 * wall loads: the radial field, the slice method and Janssen (hopper.stress.walls); Janssen alone for a flat bottom
   or funnel flow; a wall-friction table's φ_w at the stress the loads act at (WallFriction.at_load).
 * outlet: Jenike's design (hopper.outlet.design) against arching in mass flow, against ratholes in funnel flow.
@@ -226,25 +228,29 @@ def _flow_pattern(scene: DesignScene) -> tuple[str, dict]:
                                         m.phi, m.wall_angle, h.half_angle)
 
 
-def discharge(scene: DesignScene, pattern: str) -> tuple[str, dict]:
-    """Every applicable discharge model, with the spread of their rates."""
-    from hopper.flow.discharge import discharge as one_model
+def discharge(scene: DesignScene, pattern: str, uncertain: bool = False) -> tuple[str, dict]:
+    """Every discharge model of the flow pattern (hopper.flow.recommend.models_for), the spread of their rates, and
+    the recommended one with its error band from the measured errors (hopper.flow.recommend, docs/reference.md
+    §4.9); the size term D − k d where the particle diameter is known."""
+    from hopper.flow.recommend import models_for, recommended_discharge
 
     m, h, f = scene.material, scene.hopper, scene.fluid
     half = min(h.half_angle, 89.99) if h.flat_bottom else h.half_angle
-    models = ("beverloo",) if pattern == "funnel" else ("mcjs", "hourglass", "johanson", "beverloo")
+    models = models_for(pattern)
     if m.particle_density is not None and m.particle_density <= f.density:
         return ", ".join(models), {
-            "results": [], "spread": None,
+            "results": [], "spread": None, "recommended": None,
             "reason": f"the particles (ρ_s = {m.particle_density:g} kg/m³) are not denser than the fluid (ρ_f = "
                       f"{f.density:g} kg/m³): buoyancy stops them discharging under gravity, no model gives a rate"}
-    results = [one_model(model, geometry=h.geometry, phi=m.phi, phi_w=m.wall_angle, half_angle=half,
-                         outlet=h.outlet, density=m.bulk_density, particle_diameter=m.particle_diameter).to_dict()
-               for model in models]
+    found, recommendation = recommended_discharge(pattern, uncertain, geometry=h.geometry, phi=m.phi,
+                                                  phi_w=m.wall_angle, half_angle=half, outlet=h.outlet,
+                                                  density=m.bulk_density, particle_diameter=m.particle_diameter)
+    results = [r.to_dict() for r in found]
     rates = [r["mass_flow_rate"] for r in results if r["applies"]]
     spread = max(rates) / min(rates) if len(rates) > 1 else None
     reasons = {r["reason"] for r in results}
-    return ", ".join(models), {"results": results, "spread": spread, "reason": None if rates else
+    return ", ".join(models), {"recommended": recommendation.to_dict(), "results": results, "spread": spread,
+                               "reason": None if rates else
                                reasons.pop() if len(reasons) == 1 else "no model applies to this hopper"}
 
 
@@ -373,20 +379,22 @@ def run_design(scene: DesignScene, progress=None) -> Design:
     say = progress or (lambda name: None)
     design = Design(scene)
     a = scene.analysis
-    pattern, echo = "mass", {}
+    pattern, echo, uncertain = "mass", {}, False
     if a["flow_pattern"] or a["discharge"] or a["wall_loads"] or a["outlet"]:  # the steps that depend on it
         say("flow pattern")
         step = _timed("flow_pattern", lambda: flow_pattern(scene))
         if a["flow_pattern"]:
             design.steps["flow_pattern"] = step
-        pattern = step.result["flow_pattern"]
+        pattern, uncertain = step.result["flow_pattern"], step.result["flow_pattern_uncertain"]
         echo = {"flow_pattern": pattern, "flow_pattern_source": _pattern_source(pattern, a["flow_pattern"])}
     velocity = None
     if a["discharge"]:
         say("discharge")
-        step = design.steps["discharge"] = _timed("discharge", lambda: discharge(scene, pattern))
+        step = design.steps["discharge"] = _timed("discharge", lambda: discharge(scene, pattern, uncertain))
         step.result.update(echo)
-        first = next((r for r in step.result["results"] if r["applies"]), None)
+        chosen = (step.result["recommended"] or {}).get("model")
+        first = next((r for r in step.result["results"] if r["applies"] and r["model"] == chosen),
+                     next((r for r in step.result["results"] if r["applies"]), None))
         if first is not None:
             area = math.pi * scene.hopper.outlet**2 / 4 if scene.hopper.geometry == "cone" else scene.hopper.outlet
             velocity = first["volumetric_flow_rate"] / area

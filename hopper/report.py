@@ -25,7 +25,9 @@ ASSUMPTIONS = {
                     "criterion from the radial field (§3.3)",
     "discharge": "mcjs: the radial field with inertia averaged over the section (§9); hour-glass: Davidson & "
                  "Nedderman, smooth walls (§4.3, recalled assumptions); Johanson (1965) (§4.4, recalled); Beverloo "
-                 "(1961) with the Rose–Tanaka factor (§4.1–4.2)",
+                 "(1961) with the Rose–Tanaka factor (§4.1–4.2); the size term D − k d in every model where the particle "
+                 "diameter is known (§4.8); the recommended rate and its band from the models' measured errors "
+                 "against DEM (§4.9)",
     "wall_loads": "radial stress field σ_n = ρ_b g r N_w (§2.4); slice method with the passive wall ratio F (§5, "
                   "§6.2); Janssen in the bin with Jaky's K0 (§6.6)",
     "outlet": "Jenike's flow factor from the radial field (§12.1), H(θ) (§12.2), critical outlet (§12.3), rathole "

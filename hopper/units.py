@@ -63,7 +63,11 @@ UNITS: dict[str, str | tuple[str, ...]] = {
     "table_cells_with_values": DIMENSIONLESS, "table_time": "s", "points_scored": DIMENSIONLESS,
     "points_not_applicable": DIMENSIONLESS, "rms_relative_error": DIMENSIONLESS, "max_relative_error": DIMENSIONLESS,
     "rms_relative_error_reason": TEXT, "max_relative_error_reason": TEXT,
-    "scores": TEXT,
+    "scores": TEXT, "annulus_k": DIMENSIONLESS, "size_term": TEXT,
+    # the recommended rate (hopper.flow.recommend) and its evidence rows (hopper/data/discharge_evidence.csv)
+    "recommended": TEXT, "relative_error": DIMENSIONLESS, "mass_flow_rate_band": "kg/s", "covered": TEXT,
+    "outside": TEXT, "evidence": TEXT, "half_angle_min": "deg", "half_angle_max": "deg",
+    "outlet_over_diameter": DIMENSIONLESS, "flow_pattern_model": TEXT,
     # ------------------------------------------------------------------ kinematic model (hopper kinematic)
     "height": "m", "b_coefficient": "m", "flow_rate": ("m³/s", "1"), "outlet_condition": TEXT, "scheme": TEXT,
     "cells": DIMENSIONLESS, "steps": DIMENSIONLESS, "stagnant_fraction": DIMENSIONLESS, "virtual_origin": "m",

@@ -37,6 +37,11 @@ def summary_lines(design) -> list[tuple[str, str]]:
         parts = [f"{x['model']} {x['mass_flow_rate']:.4g} {unit} ({symbol} = {x['dimensionless_discharge']:.3f})"
                  if x["applies"] else f"{x['model']}: does not apply" for x in r["results"]]
         spread = f"; spread ×{r['spread']:.2f} (largest over smallest)" if r["spread"] is not None else ""
+        rec = r.get("recommended")
+        if rec and rec["model"] is not None:
+            lo, hi = rec["mass_flow_rate_band"]
+            out.append(("discharge", f"recommended {rec['model']} {rec['mass_flow_rate']:.4g} {unit}, band "
+                                     f"{lo:.4g}–{hi:.4g} {unit} (± {100 * rec['relative_error']:.1f} %): {rec['reason']}"))
         out.append(("discharge", f"no rate: {r['reason']}" if r["reason"] else "; ".join(parts) + spread))
         out += [("discharge", f"caveat: {c}") for c in dict.fromkeys(c for x in r["results"] for c in x["caveats"])]
     if "wall_loads" in steps:

@@ -5,8 +5,9 @@ from hopper.cli import options as opt
 from hopper.cli.app import bench, emit, main
 
 
-def format_results(results) -> str:
-    """A small text table of DischargeResults; a model that does not apply shows its reason."""
+def format_results(results, errors: dict | None = None) -> str:
+    """A small text table of DischargeResults (with each model's measured error where `errors` gives it); a model
+    that does not apply shows its reason; the size term each used, once."""
     r0 = results[0]
     per = " per metre of slot" if r0.geometry == "wedge" else ""
     symbol = "V/sqrt(g d_o)" if r0.geometry == "cone" else "V/sqrt(g B)"
@@ -14,20 +15,50 @@ def format_results(results) -> str:
         f"{r0.geometry}, phi = {r0.phi_deg:g}°, phi_w = {r0.phi_w_deg:g}°, half-angle = {r0.half_angle_deg:g}°, "
         f"outlet = {r0.outlet_m:g} m, density = {r0.density_kg_m3:g} kg/m³, particle diameter = "
         + (f"{r0.particle_diameter_m:g} m" if r0.particle_diameter_m is not None else "not given"),
-        f"{'model':<10} {symbol:>14} {'kg/s' + per:>12} {'m³/s' if r0.geometry == 'cone' else 'm²/s':>12}",
+        f"{'model':<10} {symbol:>14} {'kg/s' + per:>12} {'m³/s' if r0.geometry == 'cone' else 'm²/s':>12}"
+        + (f" {'error (RMS vs DEM)':>19}" if errors is not None else ""),
     ]
     reasons = {r.reason for r in results}
     if len(results) > 1 and not any(r.applies for r in results) and len(reasons) == 1:
         return "\n".join(lines + [str(reasons.pop())])
     for r in results:
         if r.applies:
+            error = None if errors is None else errors.get(r.model)
             lines.append(f"{r.model:<10} {r.dimensionless_discharge:>14.4f} {r.mass_flow_rate_kg_s:>12.4g} "
-                         f"{r.volumetric_flow_rate_m3_s:>12.4g}")
+                         f"{r.volumetric_flow_rate_m3_s:>12.4g}" + ("" if errors is None else
+                                                                    f" {'no evidence':>19}" if error is None else
+                                                                    f" {100 * error:>17.1f} %"))
         else:
             lines.append(f"{r.model:<10} {'—':>14}  {r.reason}")
+    lines += [f"size term: {t}" for t in dict.fromkeys(r.size_term for r in results if r.model != "beverloo")]
     caveats = dict.fromkeys(c for r in results for c in r.caveats)  # each once, in order
     lines += [f"caveat: {c}" for c in caveats]
     return "\n".join(lines)
+
+
+def format_recommendation(rec, unit: str) -> list[str]:
+    """The recommended rate, its band and what it rests on (hopper.flow.recommend.Recommendation), as text lines."""
+    if rec.model is None:
+        return [f"recommended: none ({rec.reason})"]
+    lo, hi = rec.band
+    lines = [f"recommended: {rec.model} {rec.mass_flow_rate:.4g} {unit}, band {lo:.4g}–{hi:.4g} {unit} "
+             f"(± {100 * rec.relative_error:.1f} %)" + ("" if rec.covered else ", outside the evidence"),
+             f"  {rec.reason}"]
+    lines += [f"  evidence: {e.kind}, {e.flow_pattern} flow, {e.points_scored} points, RMS "
+              f"{100 * e.rms_relative_error:.1f} %: {e.source}" for e in rec.evidence]
+    return lines
+
+
+def flow_pattern_of(geometry: str, phi: float, phi_w: float, half_angle: float, outlet: float,
+                    density: float) -> tuple[str, dict]:
+    """(model, result) of `hopper design`'s flow-pattern step (hopper.design.flow_pattern) for this hopper."""
+    from hopper.design import flow_pattern
+    from hopper.scene import scene_from_dict
+
+    scene = scene_from_dict({"material": {"phi": phi, "phi_w": phi_w, "bulk_density": density},
+                             "hopper": {"geometry": geometry, "half_angle": half_angle, "outlet": outlet}},
+                            "hopper discharge")
+    return flow_pattern(scene)
 
 
 @main.command("discharge")
@@ -35,21 +66,67 @@ def format_results(results) -> str:
 @opt.OUTLET
 @opt.DENSITY
 @opt.PARTICLE_DIAMETER
-@click.option("--model", type=click.Choice([*opt.DISCHARGE_MODELS, "all"]), default="mcjs", show_default=True,
-              help="discharge model, or all of them")
+@opt.ANNULUS_K
+@click.option("--model", type=click.Choice([*opt.DISCHARGE_MODELS, "all", "recommended"]), default="recommended",
+              show_default=True, help="one discharge model, all of them, or the recommended one with its error band "
+                                      "and the others beside it")
 @opt.JSON
-def discharge_command(geometry, phi, phi_w, half_angle, outlet, density, particle_diameter, model, as_json):
+def discharge_command(geometry, phi, phi_w, half_angle, outlet, density, particle_diameter, annulus_k, model,
+                      as_json):
     """Discharge rate of a mass-flow hopper: V/sqrt(g d_o), kg/s and m³/s (per metre of slot for a wedge).
 
+    By default the recommended rate: the model with the smallest measured error against the DEM evidence for this
+    hopper's flow pattern, geometry and D/d, with its error band, the others beside it (docs/reference.md §4.9).
     Defaults are the glass beads of Nguyen et al.'s comparison (phi = 25°, phi_w = 15°) in a 20° cone.
     """
-    from hopper.flow.discharge import discharge, discharge_all
+    from hopper.flow.discharge import check_inputs, discharge, discharge_all
 
     kwargs = dict(geometry=geometry, phi=phi, phi_w=phi_w, half_angle=half_angle, outlet=outlet,
-                  density=density, particle_diameter=particle_diameter)
+                  density=density, particle_diameter=particle_diameter, annulus_k=annulus_k)
+    plane = geometry == "wedge"
+    if model == "recommended":
+        from hopper.flow.recommend import recommended_discharge
+        from hopper.validation import bulk_density, length
+
+        check_inputs(geometry, phi, phi_w, half_angle)  # before the flow pattern, so that bad input names its option
+        pattern_model, pattern = flow_pattern_of(geometry, phi, phi_w, half_angle, length("outlet", outlet),
+                                                 bulk_density(density))
+        results, rec = recommended_discharge(pattern["flow_pattern"], pattern["flow_pattern_uncertain"], **kwargs)
+        data = {"recommended": rec.to_dict(), "results": [r.to_dict() for r in results],
+                "flow_pattern": pattern["flow_pattern"], "flow_pattern_uncertain": pattern["flow_pattern_uncertain"],
+                "flow_pattern_model": pattern_model}
+        unit = "kg/(s·m)" if plane else "kg/s"
+        text = "\n".join([*format_recommendation(rec, unit),
+                          f"flow pattern: {pattern['flow_pattern']}" + (" (uncertain)" if
+                                                                        pattern["flow_pattern_uncertain"] else "")
+                          + f" [{pattern_model}]",
+                          format_results(results, {m["model"]: m["relative_error"] for m in rec.models})])
+        emit(data, as_json, text, plane=plane)
+        return
     results = discharge_all(**kwargs) if model == "all" else [discharge(model, **kwargs)]
     data = {"results": [r.to_dict() for r in results]} if model == "all" else results[0].to_dict()
-    emit(data, as_json, format_results(results), plane=geometry == "wedge")
+    emit(data, as_json, format_results(results), plane=plane)
+
+
+@main.command("discharge-evidence")
+@click.argument("summaries", nargs=-1, type=click.Path(dir_okay=False))
+@opt.output("", "the evidence CSV to write (hopper/data/discharge_evidence.csv to replace the package's); none: "
+                "print only")
+@click.option("--markdown", is_flag=True, help="print the per-model table of errors without and with the size term")
+@opt.JSON
+def discharge_evidence_command(summaries, output, markdown, as_json):
+    """Each discharge model's RMS error against the DEM points of cross-check sweeps, per flow pattern, without and
+    with the size term: the evidence the recommended rate rests on (hopper.crosscheck.evidence).
+
+    SUMMARIES: sweeps' summary.json files (`hopper crosscheck`); none: the sweeps of docs/crosscheck.md, whose DEM
+    points the package holds (hopper/data/crosscheck_dem_points.csv)."""
+    from hopper.crosscheck.evidence import markdown as table, regenerate, to_csv
+    from hopper.files import write_text
+
+    rows = regenerate(tuple(summaries))
+    if output:
+        write_text(output, to_csv(rows), "evidence CSV")
+    emit({"evidence": rows}, as_json, table(rows) if markdown else to_csv(rows).rstrip("\n"))
 
 
 def format_bench(result) -> str:

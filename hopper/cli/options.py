@@ -11,6 +11,7 @@ import click
 
 from hopper import defaults
 from hopper.flow import MODELS as DISCHARGE_MODELS
+from hopper.flow.correlations import BEVERLOO_K_SPHERES
 from hopper.validation import GEOMETRIES
 
 #: the names the option vocabulary allows for units, as written in help texts
@@ -41,8 +42,12 @@ DENSITY = click.option("--density", type=float, default=defaults.BULK_DENSITY, s
                        help="bulk density ρ_b (default: glass beads, Mathews et al. 2013) [kg/m³]")
 PARTICLE_DIAMETER = click.option("--particle-diameter", type=float, default=defaults.PARTICLE_DIAMETER,
                                  show_default=True,
-                                 help="particle diameter, used by beverloo (default: glass beads, Mathews et al. "
-                                      "2013) [m]")
+                                 help="particle diameter, used by beverloo and by every model's size term D − k d "
+                                      "(default: glass beads, Mathews et al. 2013) [m]")
+ANNULUS_K = click.option("--annulus-k", "annulus_k", type=float, default=BEVERLOO_K_SPHERES, show_default=True,
+                         help="empty-annulus coefficient k of the size term D − k d (B − k d for a slot), Beverloo's "
+                              "k, used by every model when the particle diameter is known: 1.5 for spheres (Mathews "
+                              "et al. 2013); give your own from a DEM fit or an experiment [-]")
 BIN_WIDTH = click.option("--bin-width", "--bin-diameter", "bin_width", type=float, default=defaults.BIN_WIDTH,
                          show_default=True, help="bin diameter (cone) or plane bin width (wedge) [m]")
 BIN_HEIGHT = click.option("--bin-height", type=float, default=defaults.BIN_HEIGHT, show_default=True,

@@ -25,7 +25,7 @@ POINTS_FILE = "data/crosscheck_dem_points.csv"
 """The DEM points of the sweeps in docs/crosscheck.md, transcribed from its tables (one row per half-angle)."""
 
 COLUMNS = ("geometry", "flow_pattern", "phi", "phi_w", "half_angle_min", "half_angle_max", "outlet_over_diameter",
-           "model", "size_term", "annulus_k", "rms_error", "max_error", "points", "kind", "source")
+           "model", "size_term", "annulus_k", "rms_relative_error", "max_relative_error", "points_scored", "kind", "source")
 PATTERNS = ("mass", "funnel")
 
 
@@ -83,8 +83,8 @@ def evidence_rows(summary: dict) -> list[dict]:
                              "outlet_over_diameter": outlet / d, "model": model,
                              "size_term": "on" if size_term else "off",
                              "annulus_k": BEVERLOO_K_SPHERES if size_term else None,
-                             "rms_error": e["rms_relative_error"], "max_error": e["max_relative_error"],
-                             "points": e["points_scored"], "kind": "DEM", "source": summary["sweep"]})
+                             "rms_relative_error": e["rms_relative_error"], "max_relative_error": e["max_relative_error"],
+                             "points_scored": e["points_scored"], "kind": "DEM", "source": summary["sweep"]})
     return rows
 
 
@@ -114,7 +114,9 @@ def markdown(rows: list[dict]) -> str:
     """Per sweep, flow pattern and model: the RMS error without and with the size term (k = 1.5), as a Markdown
     table (the README's, via docs/crosscheck.md)."""
     def pct(row: dict | None) -> str:
-        return "n/a" if row is None or row["rms_error"] is None else f"{100 * row['rms_error']:.1f} % ({row['points']})"
+        if row is None or row["rms_relative_error"] is None:
+            return "n/a"
+        return f"{100 * row['rms_relative_error']:.1f} % ({row['points_scored']})"
 
     keyed = {(r["source"], r["flow_pattern"], r["model"], r["size_term"]): r for r in rows}
     lines = ["| sweep (DEM, D/d) | flow | model | RMS error without size term (points) | with size term, k = 1.5 |",
