@@ -10,6 +10,7 @@ import pytest
 from click.testing import CliRunner
 
 from hopper.cli import main
+from hopper.cli.design import summary_lines
 from hopper.design import run_design
 from hopper.scene import default_scene, scene_from_dict
 
@@ -43,11 +44,12 @@ def test_the_json_holds_every_number_of_the_text():
 
     walk(json.loads(doc))
     text = re.sub(r"time per step.*", "", r_text.stdout)
-    for token in re.findall(r"(?<![\w.])[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?", text):
-        x = float(token)
+    for token, percent in re.findall(r"(?<![\w.])([-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?)( ?%)?", text):
+        x = float(token) / (100.0 if percent else 1.0)  # a percentage in the text is a fraction in the JSON
         if x in (0.0, 1.0, 2.0) or token in ("13", "0.59", "0.5", "0.7"):  # words and the checks' stated bounds
             continue
-        assert any(abs(v - x) <= 0.5 * 10 ** (_exponent(token)) * max(1.0, abs(v) / abs(x)) for v in values), token
+        step = 0.5 * 10 ** (_exponent(token)) / (100.0 if percent else 1.0)
+        assert any(abs(v - x) <= step * max(1.0, abs(v) / abs(x)) for v in values), token
 
 
 def _exponent(token: str) -> int:
@@ -421,3 +423,19 @@ def test_below_phi_28_the_spread_of_the_criteria_is_the_margins_error_and_inside
     assert r["limit_spread"] == [lo, hi] and len(r["criteria"]) == 5
     r = _verdict_of("cone", 25.0, 15.0, 42.0)
     assert r["flow_pattern_uncertain"] and r["reason"].startswith("uncertain")
+
+
+def test_the_discharge_step_leads_with_the_recommended_rate_whose_velocity_the_regime_takes():
+    """The built-in glass beads: the recommended model's rate and band (outside the DEM evidence: D/d = 21.7), and the
+    regime checks at that model's outlet velocity, not the first model's."""
+    d = run_design(default_scene())
+    r = d.steps["discharge"].result
+    rec = r["recommended"]
+    chosen = next(x for x in r["results"] if x["model"] == rec["model"])
+    assert rec["mass_flow_rate"] == chosen["mass_flow_rate"] and not rec["covered"]
+    lo, hi = rec["mass_flow_rate_band"]
+    assert lo == pytest.approx(rec["mass_flow_rate"] * (1 - rec["relative_error"]))
+    assert hi == pytest.approx(rec["mass_flow_rate"] * (1 + rec["relative_error"]))
+    area = math.pi * d.scene.hopper.outlet ** 2 / 4
+    assert d.steps["regime"].result["outlet_velocity"] == pytest.approx(chosen["volumetric_flow_rate"] / area)
+    assert summary_lines(d)[1][1].startswith(f"recommended {rec['model']}")

@@ -158,13 +158,16 @@ class Recommendation:
     evidence: tuple[EvidenceRow, ...]
     reason: str
     models: tuple[dict, ...]
+    outlet_over_diameter: float | None = None
 
     def to_dict(self) -> dict:
-        return {"model": self.model, "dimensionless_discharge": self.dimensionless_discharge,
+        return {"model": self.model, "outlet_over_diameter": self.outlet_over_diameter, "dimensionless_discharge": self.dimensionless_discharge,
                 "mass_flow_rate": self.mass_flow_rate, "relative_error": self.relative_error,
                 "mass_flow_rate_band": list(self.band) if self.band else None, "covered": self.covered,
                 "outside": list(self.outside), "evidence": [r.to_dict() for r in self.evidence],
-                "reason": self.reason, "models": list(self.models)}
+                "reason": self.reason, "models": list(self.models),
+                "tolerances": {"phi": PHI_TOLERANCE, "half_angle": HALF_ANGLE_TOLERANCE,
+                               "outlet_over_diameter": RATIO_TOLERANCE}}
 
 
 def scene_of(results: Sequence, flow_pattern: str, uncertain: bool = False) -> Scene:
@@ -199,7 +202,8 @@ def recommend(results: Sequence, flow_pattern: str, uncertain: bool = False,
     if not applying or not error_of:
         why = ("no model gives a rate" if not applying else
                f"no evidence for any model that gives a rate ({scene.geometry}, {pattern} flow, size term {state})")
-        return Recommendation(None, None, None, None, None, False, (), tuple(used), why, models)
+        return Recommendation(None, None, None, None, None, False, (), tuple(used), why, models,
+                              scene.outlet_over_diameter)
     best = min(error_of, key=lambda m: (error_of[m], MODELS.index(m)))
     chosen = applying[best]
     evidence_used = tuple(e for e in used if e.model == best)
@@ -217,7 +221,7 @@ def recommend(results: Sequence, flow_pattern: str, uncertain: bool = False,
     rate = chosen.mass_flow_rate_kg_s
     return Recommendation(best, chosen.dimensionless_discharge, rate, error, (max(rate * (1 - error), 0.0),
                                                                             rate * (1 + error)),
-                          bool(covering), dims, evidence_used, reason, models)
+                          bool(covering), dims, evidence_used, reason, models, scene.outlet_over_diameter)
 
 
 def recommended_discharge(flow_pattern: str, uncertain: bool = False, **kwargs) -> tuple[list, Recommendation]:

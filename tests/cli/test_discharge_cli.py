@@ -13,12 +13,52 @@ def run(*args):
     return CliRunner().invoke(main, ["discharge", *args])
 
 
-def test_default_case_json():
-    result = run("--outlet", "0.05", "--json")
+def test_one_model_json():
+    result = run("--outlet", "0.05", "--model", "mcjs", "--json")
     assert result.exit_code == 0
     data = json.loads(result.output)
     assert all(k in data for k in KEYS) and data["model"] == "mcjs" and data["dimensionless_discharge"] > 0
     assert data["phi"] == 25.0 and data["half_angle"] == 20.0 and data["units"]["mass_flow_rate"] == "kg/s"
+    assert data["annulus_k"] == 1.5 and "k = 1.5" in data["size_term"]  # the default particle diameter, 2.3 mm
+
+
+def test_default_is_the_recommended_rate_with_its_band_and_the_models_beside_it():
+    """Without --model: the recommended rate leads; the default glass beads (D/d = 21.7) lie outside the DEM
+    evidence (D/d = 8), which the result says, and its band is wider than the model's error at D/d = 8."""
+    result = run("--json")
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output)
+    rec = data["recommended"]
+    assert rec["model"] in {r["model"] for r in data["results"] if r["applies"]}
+    lo, hi = rec["mass_flow_rate_band"]
+    assert lo < rec["mass_flow_rate"] < hi and rec["relative_error"] > 0
+    assert not rec["covered"] and rec["outside"][0].startswith("D/d = 21.7")
+    assert rec["relative_error"] > rec["evidence"][0]["rms_relative_error"]
+    assert rec["evidence"][0]["kind"] == "DEM" and data["flow_pattern"] == "mass"
+    assert data["units"]["mass_flow_rate_band"] == "kg/s"
+    text = run().output
+    assert text.startswith(f"recommended: {rec['model']}") and "outside the evidence" in text
+    assert "error (RMS vs DEM)" in text and "size term: effective outlet D − k·d with k = 1.5" in text
+
+
+def test_inside_the_evidence_and_a_users_k():
+    """The φ = 35.5° DEM cone at D/d = 8 is covered (Johanson, 10.6 % RMS, docs/crosscheck.md); a k of 1.2 is not
+    the evidence's, and the rate of every continuum model follows the k given."""
+    args = ("--phi", "35.45", "--phi-w", "16.7", "--outlet", "0.024", "--particle-diameter", "0.003", "--json")
+    covered = json.loads(run(*args).output)["recommended"]
+    assert covered["covered"] and covered["model"] == "johanson" and covered["outside"] == []
+    own = json.loads(run(*args, "--annulus-k", "1.2").output)
+    assert not own["recommended"]["covered"] and own["recommended"]["outside"] == ["k = 1.2 (evidence k = 1.5)"]
+    assert all(r["annulus_k"] == 1.2 for r in own["results"])
+    assert run(*args, "--annulus-k", "-1").exit_code == 2
+
+
+def test_the_evidence_table_command(tmp_path):
+    out = tmp_path / "evidence.csv"
+    result = CliRunner().invoke(main, ["discharge-evidence", "--markdown", "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "| cone φ = 23.6°, φ_w = 14.8°, D/d = 8 | mass | mcjs | 87.6 % (6) | 12.3 % (6) |" in result.output
+    assert out.read_text().startswith("geometry,flow_pattern,phi")
 
 
 def test_all_models_are_listed_and_non_applicable_models_say_so():

@@ -60,7 +60,8 @@ def test_options_follow_the_vocabulary(path, command):
 QUICK = {
     ("stress",): ["--rows", "3"],
     ("critical-angle",): ["--phi", "40", "--phi-w", "20"],
-    ("discharge",): ["--model", "all"],
+    ("discharge",): [],
+    ("discharge-evidence",): [],
     ("walls",): ["--rows", "3", "--geometry", "wedge"],
     ("kinematic",): ["--b-coefficient", "0.005", "--cells", "20", "--steps", "10", "--rows", "3"],
     ("table",): ["discharge", "--half-angle", "10:20:10", "--phi-w", "5:10:5"],

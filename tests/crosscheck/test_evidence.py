@@ -1,0 +1,64 @@
+"""The discharge evidence (hopper.crosscheck.evidence): its DEM points are those of docs/crosscheck.md, the errors
+without the size term reproduce the ones the sweeps printed there, and the package's table is what the command
+regenerates."""
+import re
+from pathlib import Path
+
+import pytest
+
+from hopper.crosscheck import evidence
+from hopper.errors import InvalidInput
+
+DOCS = (Path(__file__).parents[2] / "docs" / "crosscheck.md").read_text(encoding="utf-8")
+BLOCKS = re.findall(r"<!-- measured: (hopper crosscheck .*?) -->\n(.*?)<!-- /measured -->", DOCS, re.S)
+
+
+@pytest.fixture(scope="module")
+def rows():
+    return evidence.regenerate()
+
+
+def test_the_points_are_the_tables_of_docs_crosscheck():
+    summaries = evidence.summaries_from_points()
+    assert len(summaries) == len(BLOCKS) == 3
+    for summary, (_, body) in zip(summaries, BLOCKS):
+        table = re.findall(r"\| (\d+)° \| \d+ \| (mass|funnel) \| [\d. ±]+ \| ([\d.]+) ± [\d.]+ \|", body)
+        assert [(p["half_angle"], p["flow_pattern"], p["dimensionless_discharge"]) for p in summary["points"]] == [
+            (float(t), pattern, float(v)) for t, pattern, v in table]
+        phi, phi_w = re.search(r"φ = ([\d.]+) ± [\d.]+°, φ_w = ([\d.]+)", body).groups()
+        assert summary["material"] == {"phi": float(phi), "phi_w": float(phi_w)}
+
+
+def test_the_errors_without_the_size_term_are_those_the_sweeps_printed(rows):
+    """Independent of this module: each sweep printed its models' RMS error (without the size term, at the
+    calibration's full precision); recomputed from the printed points and calibration they agree to 0.15 %."""
+    for (command, body), summary in zip(BLOCKS, evidence.summaries_from_points()):
+        printed = {m: float(v) / 100 for m, v in re.findall(r"\* (\w+) RMS ([\d.]+) %", body)}
+        assert len(printed) >= 3
+        ours = {r["model"]: r["rms_relative_error"] for r in rows
+                if r["source"] == summary["sweep"] and r["flow_pattern"] == "mass" and r["size_term"] in
+                ("off", "on" if r["model"] == "beverloo" else "off")}
+        for model, value in printed.items():
+            assert ours[model] == pytest.approx(value, abs=0.0015), (command, model)
+
+
+def test_the_size_term_closes_most_of_the_continuum_models_gap_at_d_over_d_8(rows):
+    """At D/d = 8 the factor (1 − 1.5/8)^(5/2) = 0.59 takes mcjs from 88 % too fast to within 15 % in the φ = 23.6°
+    cone (the DEM evidence, docs/crosscheck.md)."""
+    mcjs = {r["size_term"]: r["rms_relative_error"] for r in rows
+            if r["model"] == "mcjs" and r["flow_pattern"] == "mass" and r["phi"] == 23.56}
+    assert mcjs["off"] > 0.8 and mcjs["on"] < 0.15
+
+
+def test_the_package_table_is_what_the_command_regenerates(rows):
+    stored = (Path(evidence.__file__).parents[1] / evidence.EVIDENCE_FILE).read_text(encoding="utf-8")
+    assert stored == evidence.to_csv(rows)
+
+
+def test_a_file_that_is_not_a_summary_is_refused(tmp_path):
+    path = tmp_path / "summary.json"
+    path.write_text('{"model": "dem"}')
+    with pytest.raises(InvalidInput, match="not a `hopper crosscheck` summary"):
+        evidence.read_summary(str(path))
+    with pytest.raises(InvalidInput, match="not a readable"):
+        evidence.read_summary(str(tmp_path / "missing.json"))
