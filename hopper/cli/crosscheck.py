@@ -8,6 +8,7 @@ import click
 
 from hopper.cli import options
 from hopper.cli.app import bench, emit, interrupted, main
+from hopper.flow.correlations import BEVERLOO_K_SPHERES
 
 
 def _deg(x: float | None, fmt: str = "+.1f") -> str:
@@ -99,7 +100,7 @@ def format_summary(s: dict, output: str, markdown: bool = False) -> str:
         else:
             lines.append(f"{model:<23} RMS {100 * score['rms_relative_error']:.1f} %, max "
                          f"{100 * score['max_relative_error']:.1f} % against {score['points_scored']} DEM points in "
-                         "mass flow")
+                         f"mass flow, with the size term (k = {BEVERLOO_K_SPHERES:g})")
     lines.append(f"wrote                   {os.path.join(output, 'points.csv')}, summary.json and the charts "
                  f"(this invocation: {s['wall_time']:.0f} s)")
     wall = sorted(p["wall_time"] for p in s["points"])

@@ -20,7 +20,7 @@ def rows():
 
 def test_the_points_are_the_tables_of_docs_crosscheck():
     summaries = evidence.summaries_from_points()
-    assert len(summaries) == len(BLOCKS) == 3
+    assert len(summaries) == len(BLOCKS) == 5
     for summary, (_, body) in zip(summaries, BLOCKS):
         table = re.findall(r"\| (\d+)° \| \d+ \| (mass|funnel) \| [\d. ±]+ \| ([\d.]+) ± [\d.]+ \|", body)
         assert [(p["half_angle"], p["flow_pattern"], p["dimensionless_discharge"]) for p in summary["points"]] == [
@@ -29,17 +29,18 @@ def test_the_points_are_the_tables_of_docs_crosscheck():
         assert summary["material"] == {"phi": float(phi), "phi_w": float(phi_w)}
 
 
-def test_the_errors_without_the_size_term_are_those_the_sweeps_printed(rows):
-    """Independent of this module: each sweep printed its models' RMS error (without the size term, at the
-    calibration's full precision); recomputed from the printed points and calibration they agree to 0.15 %."""
+def test_the_errors_are_those_the_sweeps_printed(rows):
+    """Independent of this module: each sweep printed its models' RMS error, the older ones without the size term, the
+    newer ones with it ("with the size term"), at the calibration's full precision; recomputed from the printed points
+    and calibration they agree to 0.15 %."""
     for (command, body), summary in zip(BLOCKS, evidence.summaries_from_points()):
-        printed = {m: float(v) / 100 for m, v in re.findall(r"\* (\w+) RMS ([\d.]+) %", body)}
+        printed = re.findall(r"\* (\w+) RMS ([\d.]+) %.*?mass flow(, with the size term)?", body)
         assert len(printed) >= 3
-        ours = {r["model"]: r["rms_relative_error"] for r in rows
-                if r["source"] == summary["sweep"] and r["flow_pattern"] == "mass" and r["size_term"] in
-                ("off", "on" if r["model"] == "beverloo" else "off")}
-        for model, value in printed.items():
-            assert ours[model] == pytest.approx(value, abs=0.0015), (command, model)
+        for model, value, sized in printed:
+            size = "on" if sized or model == "beverloo" else "off"
+            ours = next(r["rms_relative_error"] for r in rows if r["source"] == summary["sweep"] and
+                        r["flow_pattern"] == "mass" and r["model"] == model and r["size_term"] == size)
+            assert ours == pytest.approx(float(value) / 100, abs=0.0015), (command, model)
 
 
 def test_the_size_term_closes_most_of_the_continuum_models_gap_at_d_over_d_8(rows):
