@@ -244,7 +244,8 @@ def discharge(scene: DesignScene, pattern: str, uncertain: bool = False) -> tupl
                       f"{f.density:g} kg/m³): buoyancy stops them discharging under gravity, no model gives a rate"}
     found, recommendation = recommended_discharge(pattern, uncertain, geometry=h.geometry, phi=m.phi,
                                                   phi_w=m.wall_angle, half_angle=half, outlet=h.outlet,
-                                                  density=m.bulk_density, particle_diameter=m.particle_diameter)
+                                                  density=m.bulk_density, particle_diameter=m.particle_diameter,
+                                                  annulus_k=m.annulus_k)
     results = [r.to_dict() for r in found]
     rates = [r["mass_flow_rate"] for r in results if r["applies"]]
     spread = max(rates) / min(rates) if len(rates) > 1 else None

@@ -6,7 +6,8 @@ Tables and keys (units in brackets; defaults in parentheses; docs/reference.md f
 [material]  phi [deg] (required); phi_w [deg] or wall_friction = [[σ1 kPa, φ_w deg], ...] (one of them);
             bulk_density [kg/m³] (required); particle_diameter [m]; particle_density [kg/m³];
             flow_function = [[σ1 kPa, σc kPa], ...] or flowability [-] (for the outlet design);
-            b_coefficient [m] (the kinematic model's B, for a funnel-flow bin); name; source
+            b_coefficient [m] (the kinematic model's B, for a funnel-flow bin); annulus_k [-] (the discharge
+            models' empty-annulus k of D − k d, 1.5: hopper.flow.size); name; source
 [hopper]    geometry = "cone" | "wedge" (required); half_angle [deg] (required; 90 for a flat-bottomed bin);
             outlet [m] (required); bin_width [m] (diameter of a circular bin, width of a plane one); bin_height [m]
             (height of the vertical bin above the hopper; the wall loads, the funnel-flow field and the funnel-flow
@@ -32,6 +33,8 @@ from typing import TYPE_CHECKING
 
 from hopper import defaults, validation
 from hopper.errors import InvalidInput
+from hopper.flow.correlations import BEVERLOO_K_SPHERES
+from hopper.flow.size import annulus_k
 
 if TYPE_CHECKING:
     from hopper.dem.contact import ContactLaw
@@ -43,7 +46,7 @@ AIR_VISCOSITY = 1.7894e-5
 
 _KEYS = {
     "material": {"name", "phi", "phi_w", "wall_friction", "bulk_density", "particle_diameter", "particle_density",
-                 "flow_function", "flowability", "b_coefficient", "source"},
+                 "flow_function", "flowability", "b_coefficient", "annulus_k", "source"},
     "hopper": {"geometry", "half_angle", "outlet", "bin_width", "bin_height"},
     "fluid": {"name", "density", "viscosity"},
     "analysis": {"flow_pattern", "discharge", "wall_loads", "outlet", "funnel_flow", "regime", "dem"},
@@ -124,6 +127,7 @@ class Material:
     b_coefficient: float | None = None
     name: str = ""
     source: str = ""
+    annulus_k: float = BEVERLOO_K_SPHERES
 
     @property
     def wall_angle(self) -> float:
@@ -186,7 +190,7 @@ class DesignScene:
         return {"scene_file": self.path, "material_name": m.name, "material_source": m.source, "phi": m.phi,
                 "phi_w": m.phi_w, "wall_friction_points": [{"consolidation_stress": s, "phi_w": w}
                                                            for s, w in m.wall_friction],
-                "bulk_density": m.bulk_density, "particle_diameter": m.particle_diameter,
+                "bulk_density": m.bulk_density, "particle_diameter": m.particle_diameter, "annulus_k": m.annulus_k,
                 "particle_density": m.particle_density, "geometry": h.geometry, "half_angle": h.half_angle,
                 "outlet": h.outlet, "bin_width": h.bin_width, "bin_height": h.bin_height,
                 "fluid_density": f.density, "fluid_viscosity": f.viscosity, "fluid_name": f.name,
@@ -233,8 +237,9 @@ def scene_from_dict(data: dict, path: str = "scene") -> DesignScene:
     for key in ("name", "source"):
         if key in m:
             validation.text(f"material.{key}", m[key])
+    k = annulus_k(m["annulus_k"], "material.annulus_k") if "annulus_k" in m else BEVERLOO_K_SPHERES
     material = Material(phi, phi_w, wall, bulk, d, rho_s, flow_function, flowability, b, m.get("name", ""),
-                        m.get("source", ""))
+                        m.get("source", ""), k)
 
     h = _table(data, "hopper", required=True)
     geometry = h.get("geometry")

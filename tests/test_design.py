@@ -439,3 +439,18 @@ def test_the_discharge_step_leads_with_the_recommended_rate_whose_velocity_the_r
     area = math.pi * d.scene.hopper.outlet ** 2 / 4
     assert d.steps["regime"].result["outlet_velocity"] == pytest.approx(chosen["volumetric_flow_rate"] / area)
     assert summary_lines(d)[1][1].startswith(f"recommended {rec['model']}")
+
+
+def test_the_scenes_annulus_k_reaches_every_discharge_model():
+    """material.annulus_k = 1.0: every model's rate is its rate at D − 1.0 d, and the recommendation is outside the
+    evidence, which was measured with k = 1.5."""
+    data = copy.deepcopy(default_scene().data)
+    data["material"]["annulus_k"] = 1.0
+    r = run_design(scene_from_dict(data)).steps["discharge"].result
+    assert all(x["annulus_k"] == 1.0 for x in r["results"])
+    assert "k = 1 (evidence k = 1.5)" in r["recommended"]["outside"]
+    default = {x["model"]: x["mass_flow_rate"] for x in run_design(default_scene()).steps["discharge"].result["results"]}
+    d, outlet = data["material"]["particle_diameter"], data["hopper"]["outlet"]
+    ratio = ((outlet - d) / (outlet - 1.5 * d)) ** 2.5
+    for x in r["results"]:
+        assert x["mass_flow_rate"] == pytest.approx(default[x["model"]] * ratio, rel=1e-9), x["model"]

@@ -76,6 +76,8 @@ BAD = [
     (_with({"material": {"name": "a\u2028b"}}), "U+2028"),
     (_with({"fluid": {"name": 5}}), "fluid.name must be text"),
     ({**GOOD, "contact": 5}, "[contact] must be a table"),
+    (_with({"material": {"annulus_k": -1.0}}), "material.annulus_k = -1 is outside"),
+    (_with({"material": {"annulus_k": "big"}}), "material.annulus_k must be a number"),
 ]
 
 

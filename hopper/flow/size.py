@@ -22,12 +22,12 @@ non-spherical" (Mathews & Wu 2016, docs/reference.md §4.1); beyond 10 it is not
 NO_SIZE_TERM = "no size term: the particle diameter is not given"
 
 
-def annulus_k(value: float) -> float:
-    """The empty-annulus coefficient k (dimensionless) in ANNULUS_K_RANGE, or InvalidInput."""
-    k = validation.finite("annulus_k", value)
+def annulus_k(value: float, name: str = "annulus_k") -> float:
+    """The empty-annulus coefficient k (dimensionless) in ANNULUS_K_RANGE, or InvalidInput naming `name`."""
+    k = validation.finite(name, value)
     lo, hi = ANNULUS_K_RANGE
     if not lo <= k <= hi:
-        raise InvalidInput(f"annulus_k = {k:g} is outside its range [{lo:g}, {hi:g}] (Beverloo's k: 1.0–1.5 for "
+        raise InvalidInput(f"{name} = {k:g} is outside its range [{lo:g}, {hi:g}] (Beverloo's k: 1.0–1.5 for "
                            "spheres)")
     return k
 
