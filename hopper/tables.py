@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 
 from hopper import validation
 from hopper.errors import InvalidInput, NoMassFlowLimit, NoRadialField, NonFiniteResult, NotApplicable, RougherWall
+from hopper.flow.correlations import BEVERLOO_K_SPHERES
 
 FORMATS = ("markdown", "csv", "json")
 KINDS = ("critical", "discharge", "wall-stress", "flow-factor")
@@ -253,12 +254,14 @@ def clear_caches() -> None:
 
 
 def discharge_table(half_angles, phi_ws, phi: float, model: str = "mcjs", geometry: str = "cone",
-                    outlet: float | None = None, particle_diameter: float | None = None) -> Table:
-    """Dimensionless discharge V/√(g D) over θ_w (rows) × φ_w (columns) for one φ and model."""
+                    outlet: float | None = None, particle_diameter: float | None = None,
+                    annulus_k: float = BEVERLOO_K_SPHERES) -> Table:
+    """Dimensionless discharge V/√(g D) over θ_w (rows) × φ_w (columns) for one φ and model; the size term with k =
+    annulus_k where the particle diameter is given (hopper.flow.size)."""
     from hopper.flow import discharge as flow
 
     def cell(t, pw):
-        return flow.dimensionless(model, geometry, phi, pw, t, outlet, particle_diameter)
+        return flow.dimensionless(model, geometry, phi, pw, t, outlet, particle_diameter, annulus_k)
 
     check_size(half_angles, phi_ws, "discharge")
     _check_wall_frictions(phi_ws)
@@ -267,7 +270,8 @@ def discharge_table(half_angles, phi_ws, phi: float, model: str = "mcjs", geomet
         f"Dimensionless discharge, {model}, {geometry}, phi = {phi:g}°", "half_angle_deg", "phi_w_deg",
         tuple(half_angles), tuple(phi_ws), values,
         ("V/sqrt(g d_o)" if geometry == "cone" else "V/sqrt(g B)") + f"; {MISSING}: the model does not apply",
-        {"model": model, "geometry": geometry, "phi": phi, "outlet": outlet, "particle_diameter": particle_diameter},
+        {"model": model, "geometry": geometry, "phi": phi, "outlet": outlet, "particle_diameter": particle_diameter,
+         "annulus_k": annulus_k if particle_diameter is not None else None},
     )
 
 

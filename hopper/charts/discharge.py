@@ -10,6 +10,7 @@ from matplotlib.figure import Figure
 
 from hopper import validation
 from hopper.flow import measured
+from hopper.flow.correlations import BEVERLOO_K_SPHERES
 from hopper.flow.discharge import MODELS, dimensionless
 from hopper.tables import discharge_table
 
@@ -29,7 +30,7 @@ class DischargeChart:
 
 def discharge_chart(phis=(20.0, 25.0), phi_w: float = 15.0, geometry: str = "cone", half_angles=None,
                     models=MODELS, outlet: float | None = None, particle_diameter: float | None = None,
-                    points: list | None = None) -> DischargeChart:
+                    points: list | None = None, annulus_k: float = BEVERLOO_K_SPHERES) -> DischargeChart:
     """Draw V/√(gD) against θ_w (deg) for `models` and each φ (deg); Beverloo only with outlet and particle size."""
     half_angles = (np.arange(1.0, 60.01, 1.0) if half_angles is None
                    else np.array([validation.half_angle(t) for t in half_angles]))
@@ -44,13 +45,15 @@ def discharge_chart(phis=(20.0, 25.0), phi_w: float = 15.0, geometry: str = "con
         for model in models:
             if model in PHI_INDEPENDENT and phi != phis[0]:
                 continue  # the same curve for every φ: draw it once
-            column = discharge_table(list(half_angles), [phi_w], phi, model, geometry, outlet, particle_diameter)
+            column = discharge_table(list(half_angles), [phi_w], phi, model, geometry, outlet, particle_diameter,
+                                     annulus_k)
             values = np.array([np.nan if row[0] is None else row[0] for row in column.values])
             label = model if model in PHI_INDEPENDENT else f"{model}, φ = {phi:.3g}°"
             if points:
                 score = measured.score(
                     f"{model} (phi = {phi:g})",
-                    lambda t, m=model, p=phi: dimensionless(m, geometry, p, phi_w, t, outlet, particle_diameter),
+                    lambda t, m=model, p=phi: dimensionless(m, geometry, p, phi_w, t, outlet, particle_diameter,
+                                                                annulus_k),
                     points)
                 scores.append(score)
                 if score.rms_relative_error is not None:

@@ -38,8 +38,10 @@ def boundary_command(output, geometry, phis, phi_w, as_json):
               help="CSV with half_angle_deg,dimensionless_discharge,source to overlay and score")
 @opt.OUTLET
 @opt.PARTICLE_DIAMETER
+@opt.ANNULUS_K
 @opt.JSON
-def discharge_chart_command(output, geometry, phis, phi_w, half_angle, points, outlet, particle_diameter, as_json):
+def discharge_chart_command(output, geometry, phis, phi_w, half_angle, points, outlet, particle_diameter, annulus_k,
+                            as_json):
     """V/sqrt(g d_o) against half-angle for every model (curves for phi = 20° and 25° by default), with measured
     points from --points overlaid and each curve scored against them (RMS and max relative error)."""
     check_output(output, FIGURE_FORMATS)
@@ -53,7 +55,7 @@ def discharge_chart_command(output, geometry, phis, phi_w, half_angle, points, o
 
     measured = read_points(points) if points else None
     result = discharge_chart(phis or (20.0, defaults.PHI), phi_w, geometry, parse_range("half_angle", half_angle),
-                             MODELS, outlet, particle_diameter, measured)
+                             MODELS, outlet, particle_diameter, measured, annulus_k)
     info = save_figure(result.figure, output)
     info["scores"] = [s.to_dict() for s in result.scores]
     lines = [wrote(info)]

@@ -17,12 +17,14 @@ from hopper.tables import FORMATS, KINDS, WALL_QUANTITIES
 @opt.MODEL
 @opt.OUTLET
 @opt.PARTICLE_DIAMETER
+@opt.ANNULUS_K
 @click.option("--quantity", type=click.Choice(list(WALL_QUANTITIES)), default="normal", show_default=True,
               help="wall-stress: normal σ_n or shear τ_w, over ρ_b g r")
 @click.option("--format", "fmt", type=click.Choice(FORMATS), default="markdown", show_default=True,
               help="how to print the table (--json is the same as --format json)")
 @opt.JSON
-def table_command(kind, geometry, phi, phi_w, half_angle, model, outlet, particle_diameter, quantity, fmt, as_json):
+def table_command(kind, geometry, phi, phi_w, half_angle, model, outlet, particle_diameter, annulus_k, quantity, fmt,
+                  as_json):
     """Design tables: critical half-angle over phi × phi_w; discharge, wall-stress coefficient or Jenike's flow
     factor over half-angle × phi_w. Ranges are start:stop:step in degrees (stop included)."""
     from hopper.errors import InvalidInput
@@ -41,7 +43,7 @@ def table_command(kind, geometry, phi, phi_w, half_angle, model, outlet, particl
         half_angles = parse_range("half_angle", half_angle)
         if kind == "discharge":
             table = discharge_table(half_angles, phi_ws, one("phi", phi or "25"), model, geometry, outlet,
-                                    particle_diameter)
+                                    particle_diameter, annulus_k)
         elif kind == "flow-factor":
             table = flow_factor_table(half_angles, phi_ws, one("phi", phi or "25"), geometry)
         else:

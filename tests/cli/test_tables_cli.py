@@ -1,4 +1,6 @@
 """`hopper table`: formats, round trip of the printed CSV/JSON, bad input exits 2 with one line."""
+import json
+
 import pytest
 from click.testing import CliRunner
 
@@ -36,3 +38,15 @@ def test_a_table_over_its_work_is_one_line_and_exit_2(user_error, monkeypatch):
 
     monkeypatch.setattr(tables, "_grid", lambda *a: pytest.fail("a cell was computed"))
     user_error(run("flow-factor", "--half-angle", "0.1:89.9:0.1", "--phi-w", "0:11:0.1"), "more than 14,634")
+
+
+def test_discharge_table_takes_the_annulus_k():
+    """--annulus-k is the one option for k: the table's values scale by ((1 − k d/D)/(1 − 1.5 d/D))^(5/2)."""
+    def values(*extra):
+        result = CliRunner().invoke(main, ["table", "discharge", "--half-angle", "10:20:10", "--phi-w", "5:10:5",
+                                           "--outlet", "0.05", "--particle-diameter", "0.004", "--json", *extra])
+        assert result.exit_code == 0, result.output
+        return [v for row in json.loads(result.output)["values"] for v in row]
+
+    ratio = ((1 - 1.0 * 0.004 / 0.05) / (1 - 1.5 * 0.004 / 0.05)) ** 2.5
+    assert values("--annulus-k", "1.0") == pytest.approx([v * ratio for v in values()], rel=1e-9)
