@@ -7,7 +7,7 @@ Output directory (all written atomically, so a killed sweep leaves only whole fi
     points/θ.json       each finished point (DEM result and record); points/θ.checkpoint.npz while it runs
     fields/θ.csv        its time-averaged velocity and solid-fraction fields (a stagnant zone: v_vertical ≈ 0)
     points.csv          hopper.crosscheck.points.COLUMNS, for `hopper chart discharge --points`
-    summary.json        material, theory, DEM transition, model errors, points (the command's --json)
+    summary.json        material, theory, DEM transition, model errors (with the size term), points (the command's --json)
     index.png, discharge.png, fields.png    the charts (hopper.charts.crosscheck)
 
 A rerun of the same command skips the finished points and resumes the others from their checkpoints; a point file
@@ -29,6 +29,8 @@ from hopper.bench import machine
 from hopper.crosscheck import index, points, scenes, theory
 from hopper.dem.scene import Scene, scene_from_dict
 from hopper.errors import HopperError, InvalidInput, NonFiniteResult
+from hopper.flow.correlations import BEVERLOO_K_SPHERES
+from hopper.flow.size import describe
 from hopper.scene import load_dem_scene
 
 #: keys a calibration must have to be used (those of `hopper dem calibrate --json`)
@@ -372,6 +374,7 @@ def summarise(base: Scene, calibration: dict, records: list[dict], threshold: fl
         "dem_transition": dem,
         "transition_differences": differences,
         "model_errors": theory.model_errors(records, geometry, phi, phi_w, base.outlet, base.diameter),
+        "model_errors_size_term": describe(base.diameter, BEVERLOO_K_SPHERES),
         "without_flow_pattern": [{"half_angle": r["half_angle"], "status": r["status"],
                                   "flow_pattern_reason": r.get("flow_pattern_reason") or r["reason"]}
                                  for r in records if r["flow_pattern"] not in (index.MASS, index.FUNNEL)],
