@@ -8,7 +8,7 @@ Output directory (all written atomically, so a killed sweep leaves only whole fi
                         points/θ_seedS.checkpoint.npz while it runs
     fields/θ_seedS.csv  its time-averaged velocity and solid-fraction fields (a stagnant zone: v_vertical ≈ 0)
     points.csv          hopper.crosscheck.points.COLUMNS, for `hopper chart discharge --points`
-    summary.json        material, theory, DEM transition, model errors, points (the command's --json)
+    summary.json        material, theory, DEM transition, model errors (with the size term), points (the command's --json)
     index.png, discharge.png, fields.png    the charts (hopper.charts.crosscheck)
 
 Each half-angle is a small ensemble of runs from several fill seeds (hopper.crosscheck.ensemble), which go to local
@@ -31,6 +31,8 @@ from hopper.provenance import machine
 from hopper.crosscheck import ensemble, executor, index, points, scenes, theory
 from hopper.dem.scene import Scene, scene_from_dict
 from hopper.errors import HopperError, InvalidInput, NonFiniteResult
+from hopper.flow.correlations import BEVERLOO_K_SPHERES
+from hopper.flow.size import describe
 from hopper.scene import load_dem_scene
 
 #: keys a calibration must have to be used (those of `hopper dem calibrate --json`)
@@ -442,6 +444,7 @@ def summarise(base: Scene, calibration: dict, records: list[dict], threshold: fl
         "dem_transition": dem,
         "transition_differences": differences,
         "model_errors": theory.model_errors(records, geometry, phi, phi_w, base.outlet, base.diameter),
+        "model_errors_size_term": describe(base.diameter, BEVERLOO_K_SPHERES),
         "seeds": records[0]["seeds"],
         "without_flow_pattern": [{"half_angle": m["half_angle"], "seed": m["seed"], "status": m["status"],
                                   "flow_pattern_reason": m.get("flow_pattern_reason") or m["reason"]}
