@@ -136,6 +136,10 @@ def format_outlet_summary(s: dict, output: str, markdown: bool = False) -> str:
              f"{m['phi_w_error']:.2f}°; DEM points (not measurements), {s['fit_form']}", ""]
     lines += _table(head, body, markdown) + [""]
     for f in s["fits"]:
+        errors = "; ".join(f"{name} {_percent(e['off'])} → {_percent(e['on'])}" if name != "beverloo"
+                           else f"{name} {_percent(e['on'])}" for name, e in f["model_errors"].items())
+        lines.append(f"{f['half_angle']:g}° model errors across {symbol}/d (RMS, without → with the size term): "
+                     f"{errors}")
         if f["c_infinity"] is None:
             lines.append(f"{f['half_angle']:g}°: no fit: {f['fit_reason']}")
             continue
@@ -150,6 +154,10 @@ def format_outlet_summary(s: dict, output: str, markdown: bool = False) -> str:
     if markdown:
         lines = [("* " + line if line and not line.startswith("|") else line) for line in lines]
     return "\n".join(lines)
+
+
+def _percent(score: dict) -> str:
+    return "n/a" if score["rms_relative_error"] is None else f"{100 * score['rms_relative_error']:.0f} %"
 
 
 def _table(head: list[str], body: list[list[str]], markdown: bool) -> list[str]:

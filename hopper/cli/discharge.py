@@ -113,17 +113,24 @@ def discharge_command(geometry, phi, phi_w, half_angle, outlet, density, particl
 @opt.output("", "the evidence CSV to write (hopper/data/discharge_evidence.csv to replace the package's); none: "
                 "print only")
 @click.option("--markdown", is_flag=True, help="print the per-model table of errors without and with the size term")
+@click.option("--points-out", default="", metavar="CSV",
+              help="also write the sweeps' DEM points in the form the package holds them "
+                   "(hopper/data/crosscheck_dem_points.csv to replace the package's)")
 @opt.JSON
-def discharge_evidence_command(summaries, output, markdown, as_json):
+def discharge_evidence_command(summaries, output, markdown, points_out, as_json):
     """Each discharge model's RMS error against the DEM points of cross-check sweeps, per flow pattern, without and
     with the size term: the evidence the recommended rate rests on (hopper.crosscheck.evidence).
 
-    SUMMARIES: sweeps' summary.json files (`hopper crosscheck`); none: the sweeps of docs/crosscheck.md, whose DEM
-    points the package holds (hopper/data/crosscheck_dem_points.csv)."""
-    from hopper.crosscheck.evidence import markdown as table, regenerate, to_csv
-    from hopper.files import write_text
+    SUMMARIES: sweeps' summary.json files (`hopper crosscheck`, with or without --outlets) or points CSVs in the
+    package's form; none: the sweeps whose DEM points the package holds (hopper/data/crosscheck_dem_points.csv)."""
+    from hopper.crosscheck.evidence import evidence_rows, markdown as table, points_csv, sweeps, to_csv
+    from hopper.files import check_not_inputs, write_text
 
-    rows = regenerate(tuple(summaries))
+    check_not_inputs([path for path in (output, points_out) if path], list(summaries), "--output/--points-out")
+    found = sweeps(tuple(summaries))
+    rows = [row for s in found for row in evidence_rows(s)]
+    if points_out:
+        write_text(points_out, points_csv(found), "points CSV")
     if output:
         write_text(output, to_csv(rows), "evidence CSV")
     emit({"evidence": rows}, as_json, table(rows) if markdown else to_csv(rows).rstrip("\n"))

@@ -44,20 +44,53 @@ def summaries_from_points(text: str | None = None) -> list[dict]:
             "outlet": float(row["outlet"]), "particle_diameter": float(row["particle_diameter"]), "points": []})
         s["points"].append({"half_angle": float(row["half_angle"]),
                             "dimensionless_discharge": float(row["dimensionless_discharge"]),
+                            "dimensionless_discharge_error": float(row["error"]) if row.get("error") else None,
                             "flow_pattern": row["flow_pattern"], "source": f"DEM: {row['sweep']}"})
     return list(sweeps.values())
 
 
-def read_summary(path: str) -> dict:
-    """A sweep's summary.json (hopper crosscheck), labelled by its scene and date as its `sweep`; InvalidInput if it
-    is not one."""
+def read_summary(path: str) -> list[dict]:
+    """The sweeps of one file as summary.json-like dicts, each labelled by its scene and date as its `sweep`: a
+    `hopper crosscheck` summary.json (one sweep over half-angles); a `hopper crosscheck --outlets` one (a sweep over
+    half-angles per outlet size); or a points CSV in the form of POINTS_FILE (its sweeps). InvalidInput otherwise."""
+    if path.endswith(".csv"):
+        try:
+            return summaries_from_points(Path(path).read_text(encoding="utf-8"))
+        except (OSError, UnicodeDecodeError, KeyError, ValueError) as exc:
+            raise InvalidInput(f"points {path!r}: not a readable points CSV ({exc})") from None
     try:
         data = json.loads(Path(path).read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
         raise InvalidInput(f"summary {path!r}: not a readable summary.json ({exc})") from None
-    if not isinstance(data, dict) or data.get("model") != "crosscheck":
+    if not isinstance(data, dict) or data.get("model") not in ("crosscheck", "crosscheck outlets"):
         raise InvalidInput(f"summary {path!r}: not a `hopper crosscheck` summary.json")
-    return {**data, "sweep": f"hopper crosscheck of {data.get('scene', path)} ({data.get('date', 'undated')})"}
+    label = f"hopper crosscheck of {data.get('scene', path)} ({data.get('date', 'undated')})"
+    if data["model"] == "crosscheck":
+        return [{**data, "sweep": label}]
+    d = data["particle_diameter"]
+    return [{**data, "outlet": r * d, "sweep": f"{label}, D/d = {r:g}",
+             "points": [p for p in data["points"] if p["outlet_ratio"] == r]} for r in data["outlets"]]
+
+
+#: the columns of POINTS_FILE
+POINT_COLUMNS = ("sweep", "geometry", "phi", "phi_w", "outlet", "particle_diameter", "half_angle",
+                 "dimensionless_discharge", "error", "flow_pattern")
+
+
+def points_csv(summaries: list[dict]) -> str:
+    """The DEM points with a discharge rate and a flow pattern of the sweeps, as the CSV text of POINTS_FILE."""
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(POINT_COLUMNS)
+    for s in summaries:
+        for p in s["points"]:
+            if p["dimensionless_discharge"] is None or p["flow_pattern"] not in PATTERNS:
+                continue
+            writer.writerow([s["sweep"], s["geometry"], _cell(s["material"]["phi"]), _cell(s["material"]["phi_w"]),
+                             _cell(s["outlet"]), _cell(s["particle_diameter"]), _cell(p["half_angle"]),
+                             _cell(p["dimensionless_discharge"]), _cell(p.get("dimensionless_discharge_error")),
+                             p["flow_pattern"]])
+    return out.getvalue()
 
 
 def evidence_rows(summary: dict) -> list[dict]:
@@ -88,10 +121,14 @@ def evidence_rows(summary: dict) -> list[dict]:
     return rows
 
 
+def sweeps(summary_paths: tuple[str, ...] = ()) -> list[dict]:
+    """The sweeps of the given files (read_summary), or of the package's DEM points (POINTS_FILE) if none."""
+    return [s for p in summary_paths for s in read_summary(p)] if summary_paths else summaries_from_points()
+
+
 def regenerate(summary_paths: tuple[str, ...] = ()) -> list[dict]:
-    """The evidence rows of the given summary.json files, or of the package's DEM points (POINTS_FILE) if none."""
-    summaries = [read_summary(p) for p in summary_paths] if summary_paths else summaries_from_points()
-    return [row for s in summaries for row in evidence_rows(s)]
+    """The evidence rows of the given files' sweeps, or of the package's DEM points (POINTS_FILE) if none."""
+    return [row for s in sweeps(summary_paths) for row in evidence_rows(s)]
 
 
 def _cell(value) -> str:

@@ -95,9 +95,36 @@ def continuum_limits(geometry: str, phi: float, phi_w: float, half_angle: float)
     return out
 
 
-def fits(points_: list[dict], geometry: str, phi: float, phi_w: float) -> list[dict]:
+def errors_across_outlets(pts: list[dict], geometry: str, phi: float, phi_w: float, particle_diameter: float) -> dict:
+    """Each model's RMS and max relative error (model/DEM − 1) over the points (each at its own D/d) without and with
+    the size term (hopper.flow.size; Beverloo has it in its formula): {model: {"off": {...}, "on": {...}}}, each
+    {"rms_relative_error", "max_relative_error", "points_scored", "reason"}."""
+    from hopper.flow.discharge import dimensionless
+
+    out: dict = {}
+    for model in MODELS:
+        out[model] = {}
+        for term in ("off", "on"):
+            d = particle_diameter if term == "on" or model == "beverloo" else None
+            errors, reason = [], None
+            for p in pts:
+                try:
+                    value = dimensionless(model, geometry, phi, phi_w, p["half_angle"],
+                                          p["outlet_ratio"] * particle_diameter, d)
+                except HopperError as exc:
+                    reason = str(exc)
+                    continue
+                errors.append(value / p["dimensionless_discharge"] - 1.0)
+            out[model][term] = {"rms_relative_error": float(np.sqrt(np.mean(np.square(errors)))) if errors else None,
+                                "max_relative_error": float(np.max(np.abs(errors))) if errors else None,
+                                "points_scored": len(errors), "reason": None if errors else reason or "no point"}
+    return out
+
+
+def fits(points_: list[dict], geometry: str, phi: float, phi_w: float, particle_diameter: float) -> list[dict]:
     """Per half-angle: the Beverloo fit of its points (those with a dimensionless discharge and an error), the flow
-    patterns of its points, and each continuum model's limit beside C_∞ (`relative_difference` = model/C_∞ − 1)."""
+    patterns of its points, each continuum model's limit beside C_∞ (`relative_difference` = model/C_∞ − 1), and each
+    model's error against the points across D/d without and with the size term (errors_across_outlets)."""
     rows = []
     for t in sorted({p["half_angle"] for p in points_}):
         mine = [p for p in points_ if p["half_angle"] == t and p["dimensionless_discharge"] is not None
@@ -110,7 +137,8 @@ def fits(points_: list[dict], geometry: str, phi: float, phi_w: float) -> list[d
             entry["relative_difference"] = entry["value"] / fit["c_infinity"] - 1.0 if known else None
         rows.append({"half_angle": t, "flow_patterns": sorted({p["flow_pattern"] or "none" for p in points_
                                                                if p["half_angle"] == t}),
-                     "exponent": exponent(geometry), **fit, "continuum_limits": limits})
+                     "exponent": exponent(geometry), **fit, "continuum_limits": limits,
+                     "model_errors": errors_across_outlets(mine, geometry, phi, phi_w, particle_diameter)})
     return rows
 
 
@@ -142,7 +170,7 @@ def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Seq
                "mass_flow_threshold": setup.threshold,
                "fit_form": ("V/√(g D) = C_∞ (1 − k d/D)^n, n = 5/2 (cone) or 3/2 (slot per metre): Beverloo's "
                             "W = C ρ_b √g (D − k d)^n"),
-               "fits": fits(pts, geometry, cal["phi"], cal["phi_w"]), "points": pts,
+               "fits": fits(pts, geometry, cal["phi"], cal["phi_w"], base.diameter), "points": pts,
                "source": points.source(base.name), "wall_time": time.perf_counter() - start, **machine()}
     sweep.check_finite(summary)
     files.write_text(os.path.join(output, "points.csv"), outlet_points_csv(pts), "points.csv")

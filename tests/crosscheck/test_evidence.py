@@ -63,3 +63,31 @@ def test_a_file_that_is_not_a_summary_is_refused(tmp_path):
         evidence.read_summary(str(path))
     with pytest.raises(InvalidInput, match="not a readable"):
         evidence.read_summary(str(tmp_path / "missing.json"))
+
+
+def test_the_package_points_go_round_through_their_csv():
+    """points_csv writes what summaries_from_points reads: the package's DEM points come back the same."""
+    from hopper.crosscheck import evidence
+
+    sweeps = evidence.summaries_from_points()
+    assert evidence.summaries_from_points(evidence.points_csv(sweeps)) == sweeps
+
+
+def test_a_sweep_over_outlets_is_a_sweep_over_half_angles_per_outlet(tmp_path):
+    """An outlet sweep's summary gives one evidence sweep per outlet size, each at its own D/d."""
+    import json
+
+    from hopper.crosscheck import evidence
+
+    point = {"half_angle": 20.0, "dimensionless_discharge": 0.7, "dimensionless_discharge_error": 0.01,
+             "flow_pattern": "mass", "source": "DEM"}
+    summary = {"model": "crosscheck outlets", "scene": "s", "date": "today", "geometry": "cone",
+               "material": {"phi": 25.0, "phi_w": 15.0}, "particle_diameter": 0.003, "outlets": [6.0, 8.0],
+               "points": [{**point, "outlet_ratio": 6.0}, {**point, "outlet_ratio": 8.0, "dimensionless_discharge": 0.8}]}
+    path = tmp_path / "summary.json"
+    path.write_text(json.dumps(summary))
+    six, eight = evidence.read_summary(str(path))
+    assert six["outlet"] == pytest.approx(0.018) and eight["outlet"] == pytest.approx(0.024)
+    assert [p["dimensionless_discharge"] for p in eight["points"]] == [0.8] and "D/d = 8" in eight["sweep"]
+    rows = evidence.evidence_rows(six)
+    assert rows and all(r["outlet_over_diameter"] == pytest.approx(6.0) for r in rows)

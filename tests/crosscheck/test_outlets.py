@@ -73,7 +73,7 @@ def test_a_swept_outlet_keeps_the_heights_in_outlet_diameters():
         assert scenes.fill_height(sc, nu) / sc.outlet == pytest.approx(h_f / base.outlet, rel=0.02)  # whole discs
 
 
-def test_a_tiny_sweep_over_outlets_fits_each_half_angle(tmp_path):
+def test_a_tiny_sweep_over_outlets_fits_each_half_angle(tmp_path, json_vocabulary):
     summary = outlets.run_outlet_sweep(SCENE, [25.0], [6.0, 8.0, 10.0], str(tmp_path / "o"), jobs=2, quick=True,
                                        calibration_file=CALIBRATION)
     assert [p["outlet_ratio"] for p in summary["points"]] == [6.0, 8.0, 10.0]
@@ -83,6 +83,15 @@ def test_a_tiny_sweep_over_outlets_fits_each_half_angle(tmp_path):
     assert (fit["c_infinity"] is not None and fit["c_infinity"] > 0) or fit["fit_reason"]
     rows = (tmp_path / "o" / "points.csv").read_text().splitlines()
     assert rows[0].startswith("half_angle_deg,outlet_ratio") and len(rows) == 4
+    for model, scores in fit["model_errors"].items():  # each model against the points at their own D/d
+        assert set(scores) == {"off", "on"} and scores["on"]["points_scored"] in (0, 3)
+    from click.testing import CliRunner
+
+    from hopper.cli import main
+    r = CliRunner().invoke(main, ["crosscheck", SCENE, "--half-angles", "25", "--outlets", "6,8,10", "--quick",
+                                  "--calibration", CALIBRATION, "-o", str(tmp_path / "o"), "--json"])
+    assert r.exit_code == 0, r.output  # resumed: nothing run again
+    json_vocabulary(__import__("json").loads(r.stdout))
     with pytest.raises(InvalidInput, match="--outlets"):  # the same directory with other outlets
         outlets.run_outlet_sweep(SCENE, [25.0], [6.0, 8.0, 12.0], str(tmp_path / "o"), quick=True,
                                  calibration_file=CALIBRATION)
