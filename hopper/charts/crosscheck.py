@@ -29,9 +29,9 @@ def _dress(figure: Figure, ax, summary: dict, xlabel: str, ylabel: str, title: s
 
 
 def index_figure(summary: dict) -> Figure:
-    """Mass-flow index (DEM, with block errors) against half-angle; the threshold; the radial field's mass-flow
-    limit with its band from the calibration errors, its velocity limit and Arnold-McLean's closed form; the DEM
-    transition and its range."""
+    """Mass-flow index (DEM: the seeds' mean with its error) against half-angle; the threshold; the radial field's
+    mass-flow limit with its band from the calibration errors, its velocity limit, Arnold-McLean's closed form and
+    Jenike's chart (with its reading error); the DEM transition and the seeds' interval."""
     figure = Figure(figsize=(7.5, 5.0), layout="constrained")
     ax = figure.add_subplot()
     pts = [p for p in summary["points"] if p["mass_flow_index"] is not None]
@@ -61,11 +61,20 @@ def index_figure(summary: dict) -> Figure:
     if th["arnold_mclean"] is not None:
         ax.axvline(th["arnold_mclean"], color="tab:orange", ls="--",
                    label=f"Arnold-McLean {th['arnold_mclean']:.1f}° (closed form)")
+    if th.get("chart_limit") is not None:
+        ax.axvline(th["chart_limit"], color="tab:purple", ls="--",
+                   label=f"Jenike's chart {th['chart_limit']:.1f}° ± {th['chart_limit_error']:.1f}° (read)")
+        ax.axvspan(th["chart_limit"] - th["chart_limit_error"], th["chart_limit"] + th["chart_limit_error"],
+                   color="tab:purple", alpha=0.15)
     dem = summary["dem_transition"]
     if dem["transition_angle"] is not None:
+        interval = dem.get("transition_seed_interval")
         ax.axvline(dem["transition_angle"], color="tab:blue", ls="-.",
-                   label=f"DEM transition {dem['transition_angle']:.1f}° ({dem['transition_range'][0]:g}-"
-                         f"{dem['transition_range'][1]:g}°)")
+                   label=f"DEM transition {dem['transition_angle']:.1f}°" + (
+                       f" (seeds {interval[0]:.1f}-{interval[1]:.1f}°)" if interval else
+                       f" ({dem['transition_range'][0]:g}-{dem['transition_range'][1]:g}°)"))
+        if interval:
+            ax.axvspan(*interval, color="tab:blue", alpha=0.15)
     _dress(figure, ax, summary, "hopper half-angle θ_w (degrees from vertical)",
            "mass-flow index (wall / centre mean speed)",
            f"Mass flow or funnel flow: DEM against the radial field ({summary['geometry']})")

@@ -12,9 +12,11 @@ Output directory (all written atomically, so a killed sweep leaves only whole fi
     index.png, discharge.png, fields.png    the charts (hopper.charts.crosscheck)
 
 Each half-angle is a small ensemble of runs from several fill seeds (hopper.crosscheck.ensemble), which go to local
-worker processes or a Dask cluster (hopper.crosscheck.executor). A rerun of the same command skips the finished runs and resumes the others from their checkpoints; a point file
-that is damaged (truncated, a key missing, a number that is not finite) is run again. A non-empty directory without
-sweep.json is not written into, nor is any output that would replace an input (the scene, --calibration).
+worker processes or a Dask cluster (hopper.crosscheck.executor); a sweep over outlet sizes (hopper.crosscheck.outlets)
+shares the directory, the runs and the resume. A rerun of the same command skips the finished runs and resumes the
+others from their checkpoints; a point file that is damaged (truncated, a key missing, a number that is not finite)
+is run again. A non-empty directory without sweep.json is not written into, nor is any output that would replace an
+input (the scene, --calibration).
 """
 from __future__ import annotations
 
