@@ -5,7 +5,8 @@ numba checks a cached function against the modification time and contents of the
 kernels call and inline kernels from other modules (the DEM step inlines the contact law of hopper/dem/contact.py,
 the radial-field integrator the equations of hopper/stress/equations.py), so an edit to one of those would leave a
 stale compiled copy in use. Here every cached hopper kernel carries, as its source stamp, one digest of all the
-Python sources of the packages that hold kernels (KERNEL_PACKAGES): any edit to any of them recompiles them all.
+Python sources of the packages that hold kernels (hopper.kernel_sources): any edit to any of them recompiles them
+all.
 
 Importing this module installs cache locators ahead of numba's own (NUMBA_CACHE_DIR when set, the in-tree __pycache__,
 the user-wide cache for read-only installs), for functions defined inside hopper only. The packages that define
@@ -13,30 +14,11 @@ kernels import it first. (A NUMBA_CACHE_LOCATOR_CLASSES setting replaces numba's
 """
 from __future__ import annotations
 
-import functools
-import hashlib
 from pathlib import Path
 
 from numba.core import caching
 
-PACKAGE = Path(__file__).resolve().parent
-KERNEL_PACKAGES = ("stress", "dem")
-"""The subpackages of hopper whose modules define numba kernels."""
-
-
-@functools.lru_cache(maxsize=None)
-def _digest(stamps: tuple) -> bytes:
-    h = hashlib.sha256()
-    for path, _mtime, _size in stamps:
-        h.update(str(Path(path).relative_to(PACKAGE)).encode())
-        h.update(Path(path).read_bytes())
-    return h.digest()
-
-
-def kernel_sources_digest() -> bytes:
-    """SHA-256 over the names and contents of every .py file of KERNEL_PACKAGES (re-read when any file changes)."""
-    files = sorted(p for name in KERNEL_PACKAGES for p in (PACKAGE / name).glob("*.py"))
-    return _digest(tuple((str(p), (st := p.stat()).st_mtime_ns, st.st_size) for p in files))
+from hopper.kernel_sources import PACKAGE, kernel_sources_digest
 
 
 def _inside_hopper(py_file: str) -> bool:

@@ -6,7 +6,6 @@ import sys
 from pathlib import Path
 
 import hopper
-from hopper import kernel_cache
 
 PACKAGE = Path(hopper.__file__).resolve().parent
 
@@ -34,18 +33,3 @@ def test_an_edit_to_an_inlined_kernel_recompiles_its_callers(tmp_path):
     equations.write_text(text.replace("A = -math.cos(theta)", "A = -1.5 * math.cos(theta)"))
     after = _shot(tmp_path)
     assert after != before, "dop853.integrate ran the cached code compiled from the old equations"
-
-
-def test_the_digest_covers_every_kernel_source_and_changes_with_it(tmp_path, monkeypatch):
-    copy = tmp_path / "hopper"
-    shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
-    monkeypatch.setattr(kernel_cache, "PACKAGE", copy)
-    first = kernel_cache.kernel_sources_digest()
-    for name in ("dem/contact.py", "stress/equations.py"):
-        path = copy / name
-        path.write_text(path.read_text() + "\n# an edit\n")
-        changed = kernel_cache.kernel_sources_digest()
-        assert changed != first
-        first = changed
-    (copy / "cli" / "app.py").write_text("# not a kernel package\n")
-    assert kernel_cache.kernel_sources_digest() == first

@@ -15,13 +15,10 @@ import math
 import numpy as np
 from numba import njit
 
+from hopper import kernel_cache  # noqa: F401  (before any kernel is compiled)
 from hopper.stress import dop853
-from hopper.stress.equations import rhs
-
-DESCENDED = 0  #: ψ came back down through ψ_w: θ_down is the angle where it did
-BELOW = 1      #: ψ turned down (ψ' < 0) before it reached ψ_w: no field on this trajectory
-CUT = 2        #: stopped on the stress characteristic, at s ≤ 0 or by step underflow
-OPEN = 3       #: still above ψ_w at θ_max
+from hopper.stress.dop853 import rhs
+from hopper.stress.outcomes import BELOW, CUT, DESCENDED, OPEN
 
 _N = dop853.N_STAGES
 

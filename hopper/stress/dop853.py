@@ -17,7 +17,12 @@ from pathlib import Path
 import numpy as np
 from numba import njit
 
-from hopper.stress.equations import VELOCITY_POLE, rhs
+from hopper import kernel_cache  # noqa: F401  (before any kernel is compiled)
+from hopper.stress import equations
+from hopper.stress.equations import VELOCITY_POLE
+from hopper.stress.outcomes import CHARACTERISTIC, NONPOSITIVE, POLE, REACHED, STEP_UNDERFLOW
+
+rhs = njit(cache=True)(equations.rhs)  #: the right-hand side (s', ψ'), compiled
 
 
 def _scipy_coefficients():
@@ -32,11 +37,6 @@ def _scipy_coefficients():
 
 
 _dop = _scipy_coefficients()
-REACHED = 0          #: integrated to the end point
-CHARACTERISTIC = 1   #: stopped on the stress characteristic cos 2ψ = sin φ before the end point
-NONPOSITIVE = 2      #: stopped because s ≤ 0
-STEP_UNDERFLOW = 3   #: the step size fell below round-off for another reason
-POLE = 4             #: (with the velocity) ψ reached 135°, where the velocity profile f vanishes
 
 N_STAGES = _dop.N_STAGES  #: stages of a DOP853 step (the work arrays of `step` have N_STAGES + 1 entries)
 _N = N_STAGES

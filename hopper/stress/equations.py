@@ -35,12 +35,11 @@ Wall (θ = θ_w): material slides towards the apex, so the wall shear on the mat
 import math
 
 import numpy as np
-from numba import njit
 
 
-@njit(cache=True)
 def rhs(theta: float, s: float, psi: float, S: float, m: int) -> tuple[float, float]:
-    """Right-hand side (s', ψ') of the radial stress field ODEs at angle θ (rad); see the module docstring."""
+    """Right-hand side (s', ψ') of the radial stress field ODEs at angle θ (rad); see the module docstring. Plain
+    Python, so that this module loads without numba: hopper.stress.dop853 compiles it (dop853.rhs)."""
     c = math.cos(2.0 * psi)
     n = math.sin(2.0 * psi)
     A = -math.cos(theta) - s * (1.0 + S * c) - 2.0 * s * S * c

@@ -25,7 +25,7 @@ import math
 
 from hopper.defaults import GEOMETRY_M
 from hopper.errors import NoMassFlowLimit, NoRadialField, SolverFailure
-from hopper.stress import brent, descent, dop853
+from hopper.stress import brent, kernels, outcomes
 from hopper.stress.equations import VELOCITY_POLE_DEG, wall_beta
 from hopper.stress.radial import _PLATEAU_X, Problem, _Shooter, explore, find_root, make_problem, solve_radial_field
 from hopper.validation import friction_pair
@@ -41,7 +41,7 @@ MAX_LIMIT_EVALUATIONS = 20_000_000
 
 
 class _Budget:
-    """The integrator of one limit's shots (hopper.stress.dop853.integrate) counting their right-hand-side
+    """The integrator of one limit's shots (hopper.stress.kernels.integrate) counting their right-hand-side
     evaluations: past MAX_LIMIT_EVALUATIONS it stops the search with SolverFailure, so that a limit takes at most
     that many and one shot more."""
 
@@ -49,7 +49,7 @@ class _Budget:
         self.phi, self.phi_w, self.used = phi, phi_w, 0
 
     def integrate(self, *args):
-        out = dop853.integrate(*args)
+        out = kernels.integrate(*args)
         self.used += out[5]
         if self.used > MAX_LIMIT_EVALUATIONS:
             raise SolverFailure(
@@ -91,13 +91,13 @@ def arnold_mclean_limit(phi: float, phi_w: float) -> float:
     return value
 
 
-def max_wall_residual(problem: Problem, integrate=dop853.integrate) -> float:
+def max_wall_residual(problem: Problem, integrate=kernels.integrate) -> float:
     """The largest wall residual G = ψ(θ_w; x) − ψ_w (rad) seen over the shots that reach the wall: ≥ 0 if and only
     if a radial field exists (the sign convention of hopper.stress.radial.Exploration); −inf if no shot reaches it.
 
     Next to the edge x* a sign change counts only if the solver converges there, exactly as in
     `solve_radial_field`; where it does not, the value is the largest reliable residual, G at the bracket's lower
-    end (< 0). `integrate` integrates the shots (hopper.stress.dop853.integrate, or a _Budget's)."""
+    end (< 0). `integrate` integrates the shots (hopper.stress.kernels.integrate, or a _Budget's)."""
     G = _Shooter(problem, integrate)
     found = explore(G, problem)
     if found.bracket is None or not found.near_edge:
@@ -106,7 +106,7 @@ def max_wall_residual(problem: Problem, integrate=dop853.integrate) -> float:
     return found.sup if root is not None else found.below
 
 
-def field_exists(problem: Problem, integrate=dop853.integrate) -> bool:
+def field_exists(problem: Problem, integrate=kernels.integrate) -> bool:
     """True if the radial field of `problem` exists (max_wall_residual ≥ 0)."""
     return max_wall_residual(problem, integrate) >= 0.0
 
@@ -189,10 +189,10 @@ def descent_limit(phi: float, phi_w: float, theta_ref: float, rtol: float) -> fl
 
     def theta_down(ln_x: float) -> float:
         s0, psi0 = p.start(math.exp(ln_x))
-        status, theta, _, _ = descent.descent(p.theta0, _DESCENT_TOP, s0, psi0, p.S, 1, p.psi_w, rtol, atol)
-        if status == descent.BELOW:  # no field on this trajectory at any half-angle
+        status, theta, _, _ = kernels.descent(p.theta0, _DESCENT_TOP, s0, psi0, p.S, 1, p.psi_w, rtol, atol)
+        if status == outcomes.BELOW:  # no field on this trajectory at any half-angle
             return 0.0
-        if status != descent.DESCENDED:
+        if status != outcomes.DESCENDED:
             raise _Unvouched
         return theta
 

@@ -33,7 +33,7 @@ import numpy as np
 
 from hopper.defaults import GEOMETRY_M
 from hopper.errors import InvalidInput, NoRadialField, SolverFailure
-from hopper.stress import brent, dop853
+from hopper.stress import brent, kernels, outcomes
 from hopper.stress.equations import VELOCITY_POLE_DEG, axis_slope_min, axis_stress, wall_beta
 from hopper.validation import friction_pair, geometry as check_geometry, half_angle as half_angle_check, in_open_range
 
@@ -86,7 +86,7 @@ class _Shooter:
     """Evaluates the wall residual G(x) and counts shots and right-hand-side evaluations."""
 
     problem: Problem
-    integrate: Callable = dop853.integrate
+    integrate: Callable = kernels.integrate
     shots: int = 0
     nfev: int = 0
     last: tuple = dc_field(default=())
@@ -102,7 +102,7 @@ class _Shooter:
         self.shots += 1
         self.nfev += nfev
         self.last = (x, *out)
-        if status == dop853.REACHED:
+        if status == outcomes.REACHED:
             return psi_end - p.psi_w
         # on the characteristic, with s ≤ 0 or by step underflow: the trajectory never reached the wall
         return math.nan
@@ -172,15 +172,15 @@ class RadialField:
     def _velocity_zero(self) -> float | None:
         """θ (rad) where ψ first reaches 135° and f vanishes, or None: one integration across the hopper."""
         problem, s0, psi0 = self._start
-        out = dop853.integrate_with_velocity(problem.theta0, self.theta_w, s0, psi0, 0.0, problem.S, self.m,
+        out = kernels.integrate_with_velocity(problem.theta0, self.theta_w, s0, psi0, 0.0, problem.S, self.m,
                                              *PROFILE_TOLERANCES)
-        if out[0] == dop853.POLE:
+        if out[0] == outcomes.POLE:
             return out[1]
         self._check(out[0], self.theta_w, out[1])
         return None
 
     def _check(self, status: int, target: float, reached: float) -> None:
-        if status not in (dop853.REACHED, dop853.POLE):
+        if status not in (outcomes.REACHED, outcomes.POLE):
             raise SolverFailure(f"the profile of the converged field (φ = {self.phi:g}°, φ_w = {self.phi_w:g}°, "
                                 f"{self.half_angle:g}° {self.geometry}) stopped at θ = {reached:.6g} rad before "
                                 f"{target:.6g} rad (integrator status {status})")
@@ -198,14 +198,14 @@ class RadialField:
         here, log_f = problem.theta0, 0.0
         for i, target in enumerate(nodes):
             if zero is None or target < zero:
-                status, reached, s, psi, log_f, *_ = dop853.integrate_with_velocity(
+                status, reached, s, psi, log_f, *_ = kernels.integrate_with_velocity(
                     here, target, s, psi, log_f, problem.S, self.m, *PROFILE_TOLERANCES)
             else:
-                status, reached, s, psi, *_ = dop853.integrate(here, target, s, psi, problem.S, self.m,
+                status, reached, s, psi, *_ = kernels.integrate(here, target, s, psi, problem.S, self.m,
                                                                *PROFILE_TOLERANCES)
                 log_f = -math.inf
             if target > here:
-                self._check(status if status != dop853.POLE else dop853.REACHED, target, reached)
+                self._check(status if status != outcomes.POLE else outcomes.REACHED, target, reached)
             here = target
             out[:, i] = s, psi, log_f
         return out[0][back].reshape(t.shape), out[1][back].reshape(t.shape), out[2][back].reshape(t.shape)
@@ -424,7 +424,7 @@ def find_root(G: _Shooter, p: Problem, found: Exploration | None = None) -> tupl
                    maxiter=200)
     residual = G(x)
     state = G.last[1:]
-    if state[0] != dop853.REACHED or not abs(residual) <= _ACCEPTED:
+    if state[0] != outcomes.REACHED or not abs(residual) <= _ACCEPTED:
         return None, found
     return Root(x, residual, state, found.second_root), found
 
@@ -441,7 +441,7 @@ def solve_radial_field(phi: float, phi_w: float, half_angle: float, geometry: st
     Raises InvalidInput for bad input and NoRadialField where no radial field exists.
     """
     p = make_problem(phi, phi_w, half_angle, geometry, rtol)
-    G = _Shooter(p, integrator or dop853.integrate)
+    G = _Shooter(p, integrator or kernels.integrate)
     root, _ = find_root(G, p)
     if root is None:
         raise NoRadialField(_no_field_reason(phi, phi_w, half_angle, geometry))

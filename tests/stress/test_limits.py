@@ -188,7 +188,7 @@ def test_a_negative_arnold_mclean_value_is_no_limit():
 
 # ---------------------------------------------------------------------------------------------- bounded work
 class _Counter:
-    """dop853.integrate that sums the right-hand-side evaluations it reports."""
+    """kernels.integrate that sums the right-hand-side evaluations it reports."""
 
     def __init__(self, integrate):
         self.integrate, self.evaluations = integrate, 0
@@ -203,8 +203,8 @@ def test_a_limit_takes_at_most_its_evaluation_budget(monkeypatch):
     """The bisection counts every evaluation of its shots: with the budget at exactly what the limit needs it is
     found, with one fewer it stops with SolverFailure instead of running on (φ = 27°: the descent search declines
     there and the bisection answers, test_edge_limited_cone_keeps_the_first_loss_of_the_bisection)."""
-    counter = _Counter(limits.dop853.integrate)
-    monkeypatch.setattr(limits.dop853, "integrate", counter)
+    counter = _Counter(limits.kernels.integrate)
+    monkeypatch.setattr(limits.kernels, "integrate", counter)
     limits.existence_limit.cache_clear()
     try:
         expected = limits.bisection_limit(27.0, 5.0)

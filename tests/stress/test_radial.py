@@ -201,14 +201,14 @@ def test_profile_at_the_axis_and_the_wall_is_the_solution():
 def test_a_failed_profile_integration_raises(monkeypatch):
     """The integrator's status is checked: a profile that stopped early is a SolverFailure, not a profile."""
     from hopper.errors import SolverFailure
-    from hopper.stress import dop853
+    from hopper.stress import kernels, outcomes
 
     f = solve_radial_field(40.0, 20.0, 20.0, "cone")
 
     def stops_early(theta0, theta1, s0, psi0, log_f0, *args):
-        return dop853.STEP_UNDERFLOW, theta0, s0, psi0, log_f0, 0, 0, psi0
+        return outcomes.STEP_UNDERFLOW, theta0, s0, psi0, log_f0, 0, 0, psi0
 
-    monkeypatch.setattr(dop853, "integrate_with_velocity", stops_early)
+    monkeypatch.setattr(kernels, "integrate_with_velocity", stops_early)
     with pytest.raises(SolverFailure, match="stopped at"):
         f.s(0.1)
 
