@@ -14,7 +14,6 @@ from typing import Any
 
 import click
 
-from hopper import __version__
 from hopper.errors import HopperError, NonFiniteResult
 from hopper.units import annotate
 
@@ -103,8 +102,18 @@ def _one_line(message: str) -> str:
     return " ".join(message.split())
 
 
+def _print_version(ctx: click.Context, _param: click.Parameter, value: bool) -> None:
+    """--version: click's version line, with hopper.__version__ read only when asked for (importlib.metadata)."""
+    if value and not ctx.resilient_parsing:
+        from hopper import __version__
+
+        click.echo(f"hopper, version {__version__}")
+        ctx.exit()
+
+
 @click.group(cls=HopperGroup, context_settings={"help_option_names": ["-h", "--help"]})
-@click.version_option(__version__, prog_name="hopper")
+@click.option("--version", is_flag=True, expose_value=False, is_eager=True, callback=_print_version,
+              help="Show the version and exit.")
 def main() -> None:
     """Hopper and silo design: radial stress fields, mass-flow limits, discharge, wall loads, DEM.
 

@@ -15,12 +15,10 @@ from __future__ import annotations
 import fcntl
 import hashlib
 import importlib
+import importlib.machinery
 import importlib.util
 import os
-import subprocess
 import sys
-import sysconfig
-import tempfile
 from pathlib import Path
 from types import ModuleType
 
@@ -63,13 +61,15 @@ def cache_dir() -> Path:
 
 
 def _path(directory: Path, name: str) -> Path:
-    return directory / (name + sysconfig.get_config_var("EXT_SUFFIX"))
+    return directory / (name + importlib.machinery.EXTENSION_SUFFIXES[0])
 
 
 def build(directory: Path, name: str) -> None:
     """Compile EXPORTS with numba.pycc into the extension module `name` in `directory` (imports numba: run by
     `load_or_build` in a child process). Written under a temporary name and renamed, so that a load never sees half a
     file; older builds in `directory` are removed."""
+    import tempfile
+
     from numba.pycc import CC
 
     cc = CC(name)
@@ -87,7 +87,9 @@ def build(directory: Path, name: str) -> None:
 def _build_in_child(directory: Path, name: str) -> str:
     """Build the module in a child process, its compiler output kept off this process's streams: "" when built, else
     the reason it was not. The child selects the numba dispatchers (HOPPER_KERNELS=numba), so that nothing it imports
-    starts another build."""
+    starts another build (subprocess is imported here: a warm start does not need it)."""
+    import subprocess
+
     env = {**os.environ, "HOPPER_KERNELS": "numba",
            "PYTHONPATH": os.pathsep.join([str(PACKAGE.parent), os.environ.get("PYTHONPATH", "")])}
     code = f"from pathlib import Path; from hopper.stress.aot import build; build(Path({str(directory)!r}), {name!r})"
