@@ -13,15 +13,35 @@ A/U = D/4 for a circular bin of diameter D; A/U = B/2 for a plane bin of width B
 Stresses in Pa, lengths in m, density in kg/m^3. Filling (static) pressures: no discharge magnifiers, no patch loads.
 """
 import math
+import sys
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.special import exprel
 
 from hopper.defaults import GRAVITY
 from hopper.errors import InvalidInput
 from hopper.validation import finite, positive
+
+
+def _exprel(x: float) -> float:
+    if abs(x) < sys.float_info.epsilon:
+        return 1.0
+    if x > 717.0:
+        return math.inf
+    try:
+        return math.expm1(x) / x
+    except OverflowError:  # e^x beyond the largest float: C's expm1 gives inf there
+        return math.inf
+
+
+def exprel(x: ArrayLike) -> NDArray[np.float64]:
+    """(e^x − 1)/x, 1 at x = 0, elementwise [-]: scipy.special.exprel's definition (1 for |x| below the machine
+    epsilon, inf above x = 717, else expm1(x)/x with the C library's expm1, scipy/special/special/exprel.h), equal
+    to it bit for bit (tests/stress/test_janssen.py), without importing scipy.special (half a second of start-up)."""
+    x = np.asarray(x, dtype=float)
+    return np.array([_exprel(v) for v in x.ravel().tolist()]).reshape(x.shape)
+
 
 SECTIONS = ("circular", "plane")
 

@@ -33,10 +33,9 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.special import exprel
 
 from hopper.errors import InvalidInput
-from hopper.stress.janssen import GRAVITY
+from hopper.stress.janssen import GRAVITY, exprel
 from hopper.validation import finite, friction_pair, geometry as check_geometry, half_angle as half_angle_check, positive
 
 SLICE_FACTOR = {"cone": 2, "wedge": 1}
