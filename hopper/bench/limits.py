@@ -44,7 +44,10 @@ def run_limits_bench(phis=PHIS, phi_ws=PHI_WS) -> dict:
 
 
 def format_markdown(result: dict) -> str:
-    """limit / Arnold–McLean (difference) in degrees; — where there is no limit (no field at any angle, φ_w ≥ φ)."""
+    """limit / Arnold–McLean (difference) in degrees; — where there is no limit (no field at any angle, φ_w ≥ φ);
+    under it the time per limit and the machine and date."""
+    from hopper.bench import measured_on
+
     cells = {(r["phi"], r["phi_w"]): r for r in result["results"]}
     phis = sorted({r["phi"] for r in result["results"]})
     phi_ws = sorted({r["phi_w"] for r in result["results"]})
@@ -57,4 +60,6 @@ def format_markdown(result: dict) -> str:
             out.append("—" if limit is None or am is None or am <= 0 else
                        f"{limit:.2f} / {am:.2f} ({round(limit - am, 2) + 0.0:+.2f})")  # + 0.0: no "-0.00"
         lines.append(f"| {phi:g}° | " + " | ".join(out) + " |")
+    lines += ["", f"Time per limit (cold: its cache cleared): median {result['median_time'] * 1e3:.1f} ms, max "
+              f"{result['max_time'] * 1e3:.1f} ms.", "", measured_on(result)]
     return "\n".join(lines)

@@ -175,7 +175,8 @@ def bench_stress(output: str, repeats: int, markdown: bool, as_json: bool) -> No
 @click.option("--markdown", is_flag=True, help="print the README's start-up table (Markdown)")
 @opt.JSON
 def bench_startup(repeats: int, markdown: bool, as_json: bool) -> None:
-    """Start-up: whole-process wall time of `hopper --help`, `hopper stress` and `hopper discharge`, warm."""
+    """Start-up: whole-process times of the single answers, a 30 × 30 table and the default design with its report,
+    warm, against `python -c "import numpy"` run alternately with them."""
     from hopper.bench.startup import format_markdown, run_startup_bench
 
     result = run_startup_bench(repeats)
@@ -183,16 +184,12 @@ def bench_startup(repeats: int, markdown: bool, as_json: bool) -> None:
 
 
 @bench.command("limits")
-@click.option("--markdown", is_flag=True, help="print the README's table of limits against Arnold–McLean")
+@click.option("--markdown", is_flag=True, help="print the table as Markdown (docs/benchmarks.md; the plain output "
+              "is the same table)")
 @opt.JSON
 def bench_limits(markdown: bool, as_json: bool) -> None:
     """The conical mass-flow limit against Arnold–McLean's closed form over φ × φ_w, and the time per limit."""
-    from hopper.bench import measured_on
     from hopper.bench.limits import format_markdown, run_limits_bench
 
     result = run_limits_bench()
-    text = format_markdown(result)
-    if not markdown:
-        text += (f"\ntime per limit (cold): median {result['median_time'] * 1e3:.1f} ms, max "
-                 f"{result['max_time'] * 1e3:.1f} ms\n{measured_on(result)}")
-    emit(result, as_json, text)
+    emit(result, as_json, format_markdown(result))
