@@ -6,13 +6,13 @@ fastmath) into an ordinary CPython extension module, which loads in about a mill
 
 The module is named after the digest of the kernel sources of hopper.stress and numpy's version
 (hopper.kernel_sources), so an edit to any kernel source builds a new one; the first use after an edit builds it, in
-a child process (about 10 s; numba.pycc needs a C compiler and the Python headers), one process at a time (a lock
-file), and later runs load it. It lives beside numba's cache: under NUMBA_CACHE_DIR when set, else in this package's
-__pycache__ when writable, else in the user's cache directory. This module never imports numba itself.
+a child process (8–20 s; numba.pycc needs a C compiler and the Python headers), one process at a time (a lock
+file), and later runs load it; a build that fails is not tried again for the same sources. It lives beside numba's
+cache: under NUMBA_CACHE_DIR when set, else in this package's __pycache__ when writable, else in the user's cache
+directory. This module never imports numba itself.
 """
 from __future__ import annotations
 
-import fcntl
 import hashlib
 import importlib
 import importlib.machinery
@@ -112,16 +112,22 @@ def _load(path: Path, name: str) -> ModuleType:
 
 
 def load_or_build() -> tuple[ModuleType | None, str]:
-    """(the compiled module for the present sources, ""), building it first if there is none; or (None, why not)."""
+    """(the compiled module for the present sources, ""), building it first if there is none; or (None, why not).
+    A build that failed is not tried again for the same sources: its reason is kept beside it (NAME.failed)."""
     directory, name = cache_dir(), module_name()
-    path = _path(directory, name)
+    path, failed = _path(directory, name), directory / (name + ".failed")
     try:
         if not path.exists():
+            if failed.exists():
+                return None, failed.read_text(encoding="utf-8")
+            import fcntl  # POSIX only: elsewhere the ImportError selects numba's dispatchers
+
             directory.mkdir(parents=True, exist_ok=True)
             with open(directory / "radial_kernels.lock", "w") as lock:
                 fcntl.flock(lock, fcntl.LOCK_EX)  # one build at a time; who waited finds it built
                 reason = "" if path.exists() else _build_in_child(directory, name)
             if reason:
+                failed.write_text(reason, encoding="utf-8")
                 return None, reason
         return _load(path, name), ""
     except (OSError, ImportError) as exc:

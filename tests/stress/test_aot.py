@@ -30,3 +30,17 @@ def test_the_module_lives_under_numba_cache_dir_when_it_is_set_else_in_the_tree(
     assert aot.cache_dir().parent == tmp_path / "hopper"
     monkeypatch.delenv("NUMBA_CACHE_DIR")
     assert aot.cache_dir() == PACKAGE / "stress" / "__pycache__"  # a source tree is writable
+
+
+def test_a_failed_build_is_reported_and_not_tried_again_for_the_same_sources(tmp_path, monkeypatch):
+    calls = []
+
+    def fails(directory, name):
+        calls.append(name)
+        return "the build failed: no C compiler"
+
+    monkeypatch.setattr(aot, "cache_dir", lambda: tmp_path)
+    monkeypatch.setattr(aot, "_build_in_child", fails)
+    assert aot.load_or_build() == (None, "the build failed: no C compiler")
+    assert aot.load_or_build() == (None, "the build failed: no C compiler")
+    assert calls == [aot.module_name()]
