@@ -2,11 +2,14 @@
 run is reproducible; locally they explore new examples and keep the failures in .hypothesis/."""
 import os
 import re
+import shutil
+from pathlib import Path
 
 import pytest
 from hypothesis import settings
 
-from hopper import __version__
+import hopper
+from hopper import __version__, kernel_sources
 from hopper.dem.lammps import available as lammps_available
 from hopper.units import UNITS, allowed
 
@@ -24,6 +27,16 @@ def pytest_collection_modifyitems(config, items):
     for item in items:
         if "lammps" in item.keywords:
             item.add_marker(skip)
+
+
+@pytest.fixture
+def package_copy(tmp_path, monkeypatch) -> Path:
+    """A copy of the hopper package (without its caches) that hopper.kernel_sources digests in place of the real
+    one, to edit."""
+    copy = tmp_path / "hopper"
+    shutil.copytree(Path(hopper.__file__).resolve().parent, copy, ignore=shutil.ignore_patterns("__pycache__"))
+    monkeypatch.setattr(kernel_sources, "PACKAGE", copy)
+    return copy
 
 
 # ------------------------------------------------------------------ the CLI's error contract, for every test file

@@ -1,17 +1,9 @@
 """The digest every compiled copy of a kernel is keyed on (hopper/kernel_sources.py) covers every kernel source."""
-import shutil
-from pathlib import Path
-
-import hopper
 from hopper import kernel_sources
 
-PACKAGE = Path(hopper.__file__).resolve().parent
 
-
-def test_the_digest_covers_every_kernel_source_and_changes_with_it(tmp_path, monkeypatch):
-    copy = tmp_path / "hopper"
-    shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
-    monkeypatch.setattr(kernel_sources, "PACKAGE", copy)
+def test_the_digest_covers_every_kernel_source_and_changes_with_it(package_copy):
+    copy = package_copy
     first = kernel_sources.kernel_sources_digest()
     for name in ("dem/contact.py", "stress/equations.py"):
         path = copy / name

@@ -1,19 +1,15 @@
 """The module compiled ahead of time (hopper/stress/aot.py) is keyed on the sources it is compiled from: an edit to
 any of them names a new module, so stale compiled physics is never loaded; it lives where numba's cache would."""
-import shutil
 from pathlib import Path
 
 import hopper
-from hopper import kernel_sources
 from hopper.stress import aot
 
 PACKAGE = Path(hopper.__file__).resolve().parent
 
 
-def test_an_edit_to_a_stress_source_names_a_new_module_and_a_dem_edit_does_not(tmp_path, monkeypatch):
-    copy = tmp_path / "hopper"
-    shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))
-    monkeypatch.setattr(kernel_sources, "PACKAGE", copy)
+def test_an_edit_to_a_stress_source_names_a_new_module_and_a_dem_edit_does_not(package_copy):
+    copy = package_copy
     first = aot.module_name()
     assert first.startswith("_radial_kernels_") and first.isidentifier()
     for name in ("stress/equations.py", "stress/dop853.py", "stress/descent.py"):
