@@ -34,7 +34,7 @@ from hopper.errors import HopperError, InvalidInput, NoMassFlowLimit, NoRadialFi
 from hopper.scene import DesignScene
 
 AM_GAP = {30.0: 1.2, 40.0: 0.35, 50.0: 0.15, 60.0: 0.07}
-"""The largest gap (deg) between the radial-field limit and Arnold–McLean for φ_w = 0–0.9 φ (measured, README)."""
+"""The largest gap (deg) between the radial-field limit and Arnold–McLean for φ_w = 0–0.9 φ (measured, docs/reference.md §3.6)."""
 
 
 def am_gap(phi: float) -> float | None:

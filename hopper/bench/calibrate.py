@@ -1,4 +1,4 @@
-"""`hopper bench calibrate`: the README's calibration table (docs/reference.md §13.5). φ of discs and spheres against
+"""`hopper bench calibrate`: the docs' calibration table (docs/reference.md §13.5). φ of discs and spheres against
 the particle friction μ* (no rolling resistance) and the rolling friction μ_r (at μ* = 0.4), and φ_w against the
 wall's friction μ_w (bulk μ* = 0.4), each measured by hopper.dem.calibrate with its default protocol, plus φ at a
 four times stiffer contact (κ = 4000) as a check of the rigid limit.

@@ -1,4 +1,4 @@
-"""`hopper bench crosscheck`: what a crosscheck point costs for a given error (README, "Theory meets DEM").
+"""`hopper bench crosscheck`: what a crosscheck point costs for a given error (docs/crosscheck.md).
 
 One point of a sweep (the scene at its own half-angle), with its particle count scaled by each of COUNT_FACTORS (the
 fill rises; outlet, walls and material stay), run once to the end of the longest window; the rate and the mass-flow
@@ -116,7 +116,7 @@ def _s(x: float | None) -> str:
 
 
 def format_bench(data: dict, markdown: bool = False) -> str:
-    """The table, as text or as the README's markdown."""
+    """The table, as text or as the docs' markdown."""
     head = ["particles", "window", "rate s.e.", "index s.e.", "wall time",
             *[f"rate to {100 * t:g} %" for t in data["targets"]], *[f"index to {100 * t:g} %" for t in data["targets"]]]
     lines = [f"One crosscheck point (DEM): {data['scene']} at {data['half_angle']:g}°; relative standard errors "

@@ -101,7 +101,7 @@ def run(geometry: str = "cone", phi: float = 25.0, phi_w: float = 15.0, half_ang
 
 
 def format_markdown(result: DischargeBench) -> str:
-    """The README's table: V/√(g d_o) of every model at the bench's half-angles (— where a model does not apply)."""
+    """The docs' table: V/√(g d_o) of every model at the bench's half-angles (— where a model does not apply)."""
     names = {"mcjs": "mcjs", "hourglass": "hour-glass", "johanson": "Johanson", "beverloo": "Beverloo"}
     lines = ["| θ_w | " + " | ".join(names[b.model] for b in result.models) + " |",
              "|---|" + "---|" * len(result.models)]

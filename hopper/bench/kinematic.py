@@ -62,7 +62,7 @@ def work_precision(geometry: str, cells: tuple[int, ...] = (50, 100, 200, 400),
 
 
 def format_markdown(result: dict) -> str:
-    """The README's convergence table: error at the top and observed order of the factorised march, per scheme."""
+    """The docs' convergence table: error at the top and observed order of the factorised march, per scheme."""
     from hopper.bench import measured_on
 
     lines = ["| scheme | cells × steps | error (top) | order | median time |", "|---|---|---|---|---|"]

@@ -1,4 +1,4 @@
-"""The conical mass-flow limit against Arnold–McLean's closed form (`hopper bench limits`): the README's grid.
+"""The conical mass-flow limit against Arnold–McLean's closed form (`hopper bench limits`): the docs' grid.
 
 The limit is the largest half-angle with a radial stress field (hopper.stress.limits, docs/reference.md §3.1);
 Arnold & McLean's formula approximates Jenike's boundary and is, as found numerically, the s(0) → 0 limit of the

@@ -48,7 +48,7 @@ def run_outlet_bench(repeats: int = 20, cases=CASES, tolerances=TOLERANCES, char
 
 
 def format_markdown(result: dict) -> str:
-    """The README's table: ff error against the tolerance, with the time per flow factor."""
+    """The docs' table: ff error against the tolerance, with the time per flow factor."""
     from hopper.bench import measured_on
 
     lines = ["| tol | max error of ff | median time per ff (field solved) |", "|---|---|---|"]

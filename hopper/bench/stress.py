@@ -127,7 +127,7 @@ def format_table(result: dict) -> str:
 
 
 def format_markdown(result: dict) -> str:
-    """The README's work-precision table: one row per method and tolerance (max error, median time)."""
+    """The docs' work-precision table: one row per method and tolerance (max error, median time)."""
     lines = ["| method | tol | max error | median time per solve |", "|---|---|---|---|"]
     for r in result["results"]:
         lines.append(f"| {r['method']} | {r['tolerance']:.0e} | {r['max_error']:.1e} | {_ms(r['median_time'])} |")

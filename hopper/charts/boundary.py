@@ -3,7 +3,7 @@
 Cone: the largest half-angle with a radial stress field (hopper.stress.limits.critical_half_angle, Jenike's
 criterion, docs/reference.md §3.1) as solid lines, Arnold & McLean's closed form dashed beside it; mass flow below a
 curve, funnel flow above. Wedge: the wedge radial field exists to 89.9° and limits.py gives no plane-flow
-mass-flow limit (docs/reference.md §3.3; README "Plane flow"), so there is no chart to draw: `plane_flow_limit` raises
+mass-flow limit (docs/reference.md §3.3), so there is no chart to draw: `plane_flow_limit` raises
 NoMassFlowLimit with the reason.
 """
 import numpy as np

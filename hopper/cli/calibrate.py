@@ -1,5 +1,5 @@
 """CLI: `hopper dem calibrate SCENE.toml` (φ, φ_w and the bulk density of a scene's DEM material) and
-`hopper bench calibrate` (the README's calibration table); docs/reference.md §13."""
+`hopper bench calibrate` (the docs' calibration table); docs/reference.md §13."""
 from __future__ import annotations
 
 import math
@@ -127,9 +127,9 @@ def dem_calibrate(scene_file: str, as_json: bool, quick: bool, pressure: float |
 
 @bench.command("calibrate")
 @options.JSON
-@click.option("--markdown", is_flag=True, help="print the README's tables of φ against μ* and μ_r and of φ_w "
+@click.option("--markdown", is_flag=True, help="print the docs' tables of φ against μ* and μ_r and of φ_w "
                                                "against μ_w")
-@click.option("--quick", is_flag=True, help="fewer rows and the quick protocol (a smoke test, not the README's "
+@click.option("--quick", is_flag=True, help="fewer rows and the quick protocol (a smoke test, not the docs' "
                                             "numbers)")
 def bench_calibrate(as_json: bool, markdown: bool, quick: bool) -> None:
     """The calibration table: φ of discs and spheres against μ* and μ_r, φ_w against μ_w, each by `hopper dem

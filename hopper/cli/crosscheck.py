@@ -61,7 +61,7 @@ def _like_with_like(row: dict) -> str:
 
 
 def format_summary(s: dict, output: str, markdown: bool = False) -> str:
-    """The sweep for people (summary.json has every number); `markdown`: the points as the README's table."""
+    """The sweep for people (summary.json has every number); `markdown`: the points as the docs' table."""
     m, th, dem = s["material"], s["theory"], s["dem_transition"]
     lines = [f"material (calibrated)   φ = {m['phi']:.2f} ± {m['phi_error']:.2f}°, φ_w = {m['phi_w']:.2f} ± "
              f"{m['phi_w_error']:.2f}°, bulk density {m['bulk_density']:.4g} kg/m³"
@@ -193,7 +193,7 @@ def _table(head: list[str], body: list[list[str]], markdown: bool) -> list[str]:
               help="directory for points.csv, summary.json, the charts and each point (a rerun resumes there)")
 @click.option("--calibration", "calibration_file", type=click.Path(dir_okay=False), default=None,
               help="use this calibration (the JSON of `hopper dem calibrate --json`) instead of calibrating")
-@click.option("--markdown", is_flag=True, help="print the points as the README's table")
+@click.option("--markdown", is_flag=True, help="print the points as the docs' table")
 @options.JSON
 def crosscheck(scene_file: str, half_angles: str, outlets: str | None, jobs: int | None, quick: bool,
                seeds: int | None, scheduler: str | None, output: str, calibration_file: str | None, markdown: bool,
@@ -231,7 +231,7 @@ def crosscheck(scene_file: str, half_angles: str, outlets: str | None, jobs: int
 @click.argument("scene_file", type=click.Path(dir_okay=False))
 @click.option("--jobs", type=click.IntRange(min=1), default=None,
               help="DEM runs in parallel processes (default: the number of cores) [-]")
-@click.option("--markdown", is_flag=True, help="print the README's table")
+@click.option("--markdown", is_flag=True, help="print the docs' table")
 @options.JSON
 def bench_crosscheck(scene_file: str, jobs: int | None, markdown: bool, as_json: bool) -> None:
     """Speed against error of one crosscheck point: SCENE_FILE at its own half-angle with 0.5, 1 and 2 times its

@@ -240,7 +240,7 @@ def dem_run(ctx: click.Context, scene_file: str, as_json: bool, dump_dir: str | 
 @click.option("--repose", is_flag=True,
               help="instead of the throughput: the angle of repose of poured piles against μ_r (800 discs, "
                    "three fills each)")
-@click.option("--markdown", is_flag=True, help="print the README's table (with --seeds, --memory, --repose)")
+@click.option("--markdown", is_flag=True, help="print the docs' table (with --seeds, --memory, --repose)")
 @options.repeats(1)
 def bench_dem(as_json: bool, particles: int, settle_steps: int, discharge_steps: int | None, outlet_radius: float,
               rolling_friction: float, seeds: int | None, classic_walls: bool, scene_file: str | None, ranks: int,

@@ -174,7 +174,7 @@ def format_bench(result) -> str:
 @opt.repeats(20)
 @opt.angle_range("--table-half-angle", "1:40:1", "rows of the timed mcjs table")
 @opt.angle_range("--table-phi-w", "0.5:12.5:0.5", "columns of the timed mcjs table")
-@click.option("--markdown", is_flag=True, help="print the README's table of the models at these half-angles")
+@click.option("--markdown", is_flag=True, help="print the docs' table of the models at these half-angles")
 @opt.JSON
 def bench_discharge_command(geometry, phi, phi_w, half_angles, outlet, particle_diameter, points, repeats,
                             table_half_angle, table_phi_w, markdown, as_json):

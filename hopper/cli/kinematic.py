@@ -146,7 +146,7 @@ def _bench_table(result: dict) -> str:
 @click.option("--fipy-max-steps", type=click.IntRange(0, 100000), default=25, show_default=True,
               help="also time FiPy's per-step solve up to this many steps (it is slow)")
 @opt.repeats(3)
-@click.option("--markdown", is_flag=True, help="print the README's convergence table (Markdown)")
+@click.option("--markdown", is_flag=True, help="print the docs' convergence table (Markdown)")
 @opt.JSON
 def bench_kinematic(geometry: str, cells: tuple[int, ...], steps: tuple[int, ...], fipy_max_steps: int,
                     repeats: int, markdown: bool, as_json: bool) -> None:

@@ -136,7 +136,7 @@ def chart_flow_function(output: str, as_json: bool, **options) -> None:
 
 @bench.command("outlet")
 @opt.repeats(20)
-@click.option("--markdown", is_flag=True, help="print the README's work-precision table of the flow factor")
+@click.option("--markdown", is_flag=True, help="print the docs' work-precision table of the flow factor")
 @opt.JSON
 def bench_outlet(repeats: int, markdown: bool, as_json: bool) -> None:
     """Work-precision of the flow factor against a tight-tolerance reference, and the time of a 100 × 100 chart."""

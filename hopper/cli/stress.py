@@ -155,7 +155,7 @@ def wrote(info: dict) -> str:
 @bench.command("stress")
 @opt.output("bench-stress.png", "where to save the work-precision plot (.png, .svg or .pdf)")
 @opt.repeats(7)
-@click.option("--markdown", is_flag=True, help="print the README's work-precision table (Markdown)")
+@click.option("--markdown", is_flag=True, help="print the docs' work-precision table (Markdown)")
 @opt.JSON
 def bench_stress(output: str, repeats: int, markdown: bool, as_json: bool) -> None:
     """Work-precision table of the radial-field solvers against a tight-tolerance reference."""
@@ -172,7 +172,7 @@ def bench_stress(output: str, repeats: int, markdown: bool, as_json: bool) -> No
 
 @bench.command("startup")
 @opt.repeats(7)
-@click.option("--markdown", is_flag=True, help="print the README's start-up table (Markdown)")
+@click.option("--markdown", is_flag=True, help="print the docs' start-up table (Markdown)")
 @opt.JSON
 def bench_startup(repeats: int, markdown: bool, as_json: bool) -> None:
     """Start-up: whole-process times of the single answers, a 30 × 30 table and the default design with its report,

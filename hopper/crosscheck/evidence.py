@@ -149,7 +149,7 @@ def to_csv(rows: list[dict]) -> str:
 
 def markdown(rows: list[dict]) -> str:
     """Per sweep, flow pattern and model: the RMS error without and with the size term (k = 1.5), as a Markdown
-    table (the README's, via docs/crosscheck.md)."""
+    table (docs/crosscheck.md's)."""
     def pct(row: dict | None) -> str:
         if row is None or row["rms_relative_error"] is None:
             return "n/a"

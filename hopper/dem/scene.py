@@ -77,7 +77,7 @@ STANDARD_GRAVITY = 9.80665
 
 # Resource and sanity limits (conventions of this package, not literature values):
 #: most particle-steps a run may take (count × the upper bound on its steps): about 3 h at the 8-10 M
-#: particle-steps/s measured on the 2-core development machine (README, DEM speed)
+#: particle-steps/s measured on the 2-core development machine (docs/benchmarks.md, DEM speed)
 MAX_PARTICLE_STEPS = 1.0e11
 #: largest share of the machine's physical memory a run may need
 RAM_FRACTION = 0.8

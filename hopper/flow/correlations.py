@@ -46,7 +46,7 @@ UNVERIFIED = {
                  "φ_d = 45° default for the Rose–Tanaka stagnant-zone angle is the case Mathews et al. (2013) used, "
                  "not a property of the material"),
 }
-"""Per model: what is recalled or not read from the source ([R], [N]); the README lists these and every result
+"""Per model: what is recalled or not read from the source ([R], [N]); docs/models.md lists these and every result
 carries its model's notes."""
 
 

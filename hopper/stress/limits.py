@@ -286,7 +286,7 @@ def velocity_limit(phi: float, phi_w: float, geometry: str = "cone", tol: float 
     """The smallest half-angle (deg, to ±tol) at which the radial field's velocity profile f(θ) vanishes inside the
     hopper (ψ reaches 135°, docs/reference.md §2.5), or None if it does not below the existence limit.
 
-    A diagnostic candidate for a flow-pattern boundary, not Jenike's criterion (see README, Plane flow). Found by
+    A diagnostic candidate for a flow-pattern boundary, not Jenike's criterion (docs/reference.md §3.3). Found by
     bisection on ψ_max ≥ 135° between a narrow hopper, where ψ stays below its wall value ψ_w, and the existence
     limit. Raises NoMassFlowLimit if ψ_w ≥ 135° (f vanishes at the wall at every half-angle), and SolverFailure if a
     half-angle inside the existence limit has no converged field, so that the bisection cannot decide there.
@@ -320,7 +320,7 @@ def velocity_limit(phi: float, phi_w: float, geometry: str = "cone", tol: float 
 def plane_flow_limit(phi: float, phi_w: float) -> float:
     """Plane-flow (wedge) mass-flow limit: not derivable from the radial field's existence.
 
-    Raises NoMassFlowLimit with the reason; see the README's "Plane flow" section.
+    Raises NoMassFlowLimit with the reason; see docs/reference.md §3.3 (plane flow).
     """
     friction_pair(phi, phi_w)
     raise NoMassFlowLimit(
