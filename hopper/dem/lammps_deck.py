@@ -5,7 +5,8 @@ runs it (hopper.dem.lammps_engine); the deck is kept beside the results so that 
 Translation (LAMMPS 2025.7 syntax, read in its documentation and source; docs/reference.md §10.4):
 
 * units si; atom_style sphere; 3D spheres, or 2D discs (`dimension 2`, z periodic, `fix nve/sphere disc`,
-  `fix enforce2d`). Masses are hopper's to rounding (5e-16): each atom's density is m/(4/3 π R³), as LAMMPS's
+  `fix enforce2d`); a 3D wedge (slot hopper) with a periodic depth is `boundary f p f` (the box spans the period
+  along y, as hopper's), with walled depth `f f f` and its two end walls as `region plane`s. Masses are hopper's to rounding (5e-16): each atom's density is m/(4/3 π R³), as LAMMPS's
   read_data computes the mass of a sphere in 2D and 3D alike.
 * contact law: `pair_style granular` with `hooke K ε damping coeff_restitution` (C = 2ζ√(m*K), hopper's
   restitution law exactly) or `hooke K γ_n damping mass_velocity` (C = m* γ_n), `tangential linear_history K_t
@@ -13,9 +14,10 @@ Translation (LAMMPS 2025.7 syntax, read in its documentation and source; docs/re
   takes one absolute rolling damping per type pair: exact for equal particles only, so polydisperse scenes with
   rolling damping are refused). The walls take the same models through `fix wall/gran[/region] granular`.
 * walls: hopper's revolved segments become `region cone` (or `cylinder`) regions with both end faces open, a flat
-  ring a cone FLAT_RING_HEIGHT high; 2D segments become `region prism` regions with the segment as one face (the
-  hopper's walls: one diameter thick, on the side away from the particles; extra segments, which act on both
-  sides in hopper: SEGMENT_THICKNESS thick); extra planes `region plane`; the plug `fix wall/gran ... zplane 0.0
+  ring a cone FLAT_RING_HEIGHT high; 2D segments, and a 3D wedge's segments extruded along y, become `region
+  prism` regions with the segment as one face (tilted by xy in 2D, by xz in 3D; the hopper's walls: one diameter
+  thick, on the side away from the particles; extra segments, which act on both sides in hopper:
+  SEGMENT_THICKNESS thick; the prism spans the slot's depth and beyond); extra planes `region plane`; the plug `fix wall/gran ... zplane 0.0
   NULL` (yplane in 2D), removed by `unfix plug`.
 * what LAMMPS does its own way (docs/reference.md §10.4): the dashpots and histories see the half-step velocity,
   the linear dashpot is not weighted on a contact's first and last step, friction is capped at μ|F_n| and the
@@ -83,23 +85,28 @@ def _model(law: ContactLaw, meff: float) -> str:
     return words
 
 
-def _segment_prism(name: str, wall: Wall, d: float, outward: bool) -> str:
-    """A 2D segment as a prism region (side out) one of whose faces is the segment: for the hopper's own walls a
-    prism one diameter thick on the far side from the particles (the side away from the axis, or below a floor), for
-    an extra two-sided segment a slab SEGMENT_THICKNESS thick (both faces act, within that thickness)."""
-    (x0, y0), (x1, y1) = wall.a[:2], wall.b[:2]
+def _segment_prism(name: str, wall: Wall, d: float, outward: bool, depth: float | None = None) -> str:
+    """A segment (x, h) of the flow plane as a prism region (side out) one of whose faces is the segment: for the
+    hopper's own walls a prism one diameter thick on the far side from the particles (the side away from the axis,
+    or below a floor), for an extra two-sided segment a slab SEGMENT_THICKNESS thick (both faces act, within that
+    thickness). 2D (depth None): h is y and the prism spans ±10 d along z; a 3D wedge's extruded segment: h is z and
+    the prism spans the depth along y and 10 d beyond."""
+    (x0, h0), (x1, h1) = wall.a[:2], wall.b[:2]
     t = d if outward else SEGMENT_THICKNESS * d
-    z = 10.0 * d
-    if y0 == y1:
+    across = 10.0 * d + (0.5 * depth if depth is not None else 0.0)
+    if h0 == h1:
         lo, hi = sorted((x0, x1))
-        return (f"region {name} prism {_g(lo)} {_g(hi)} {_g(y0 - t)} {_g(y0)} {_g(-z)} {_g(z)} 0 0 0 side out "
-                "units box")
-    if y1 < y0:
-        (x0, y0), (x1, y1) = (x1, y1), (x0, y0)
-    left = outward and x0 + x1 < 0  # the hopper's left wall: the prism extends to −x, its +x face is the wall
-    lo, hi = (x0 - t, x0) if left else (x0, x0 + t)
-    return (f"region {name} prism {_g(lo)} {_g(hi)} {_g(y0)} {_g(y1)} {_g(-z)} {_g(z)} {_g(x1 - x0)} 0 0 "
-            "side out units box")
+        h0, h1, tilt = h0 - t, h0, "0"
+    else:
+        if h1 < h0:
+            (x0, h0), (x1, h1) = (x1, h1), (x0, h0)
+        left = outward and x0 + x1 < 0  # the hopper's left wall: the prism extends to −x, its +x face is the wall
+        lo, hi = (x0 - t, x0) if left else (x0, x0 + t)
+        tilt = _g(x1 - x0)
+    heights, sides = f"{_g(h0)} {_g(h1)}", f"{_g(-across)} {_g(across)}"
+    # prism xlo xhi ylo yhi zlo zhi xy xz yz: x tilts along the height (y in 2D, z in 3D)
+    extent = f"{heights} {sides} {tilt} 0 0" if depth is None else f"{sides} {heights} 0 {tilt} 0"
+    return f"region {name} prism {_g(lo)} {_g(hi)} {extent} side out units box"
 
 
 def _revolved_region(name: str, wall: Wall, d: float) -> str:
@@ -129,8 +136,9 @@ def wall_commands(scene: Scene, model: str) -> list[str]:
             p, n = wall.a, np.asarray(wall.b, float) / np.linalg.norm(wall.b)
             out.append(f"region {name} plane {' '.join(_g(c) for c in p)} {' '.join(_g(c) for c in n)} side in "
                        "units box")
-        elif wall.kind == "segment":
-            out.append(_segment_prism(name, wall, scene.d_max, wall.name.startswith("hopper.")))
+        elif wall.kind in ("segment", "extruded"):
+            out.append(_segment_prism(name, wall, scene.d_max, wall.name.startswith("hopper."),
+                                      scene.depth if wall.kind == "extruded" else None))
         else:
             out.append(_revolved_region(name, wall, d))
         out.append(f"fix {name} all wall/gran/region granular {model} region {name}  # {wall.name}")
@@ -206,6 +214,14 @@ def box(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     return lo, hi
 
 
+def _boundary(scene: Scene) -> str:
+    """The `boundary` of the box: z periodic in 2D (a slab of discs), y periodic in a 3D wedge with a periodic depth,
+    fixed elsewhere."""
+    if scene.dim == 2:
+        return "f f p"
+    return "f p f" if scene.period_y > 0 else "f f f"
+
+
 def deck_text(scene: Scene, data_file: str) -> str:
     """The setup deck (everything before the first `run`): the driver (lammps_engine) appends the runs."""
     check_translatable(scene)
@@ -223,7 +239,7 @@ def deck_text(scene: Scene, data_file: str) -> str:
         "units           si",
         f"dimension       {dim}",
         "atom_style      sphere",
-        f"boundary        f f {'f' if dim == 3 else 'p'}",
+        f"boundary        {_boundary(scene)}",
         "newton          off",
         "comm_modify     vel yes",
         f"read_data       {data_file}",

@@ -38,6 +38,12 @@ WEDGE = copy.deepcopy(CONE)
 WEDGE["scene"]["dimension"] = 2
 WEDGE["particles"].update(count=250, density=4 / math.pi)
 WEDGE["hopper"].update(outlet=6.0, height=12.0, bin_height=40.0)
+#: a 3D wedge (slot hopper, spheres): periodic depth (`boundary f p f`) and walled depth (two end planes)
+SLOT = copy.deepcopy(CONE)
+SLOT["particles"]["count"] = 500
+SLOT["hopper"].update(geometry="wedge", outlet=6.0, height=10.0, bin_height=30.0, depth=4.0)
+SLOT_WALLS = copy.deepcopy(SLOT)
+SLOT_WALLS["hopper"]["depth_boundary"] = "walls"
 
 
 def scene_with(base: dict, contact: dict | None = None, run: dict | None = None, **tables) -> dict:
@@ -95,9 +101,10 @@ def hopper_forces(system: System, v: np.ndarray, w: np.ndarray) -> tuple[np.ndar
     return f, t
 
 
-@pytest.mark.parametrize("base", [CONE, WEDGE], ids=["cone", "wedge"])
+@pytest.mark.parametrize("base", [CONE, WEDGE, SLOT, SLOT_WALLS], ids=["cone", "wedge", "slot", "slot-walls"])
 def test_frozen_state_forces_agree_term_by_term(base, tmp_path):
-    """One frozen state of a settling fill (cone: cone, bin and plug walls with their rims; wedge: prism walls) with
+    """One frozen state of a settling fill (cone: cone, bin and plug walls with their rims; wedge: prism walls; slot:
+    prisms tilted along z, pairs across the periodic depth, or the two end planes of a walled depth) with
     random velocities and spins. (1) At rest: the normal springs of every pair and wall contact. (2) Moving, with
     friction and rolling caps out of reach (μ = μ_r = 1e6: LAMMPS zeroes a capped force whose history is still
     zero, which it is before its first step): the normal and tangential dashpots, the contact-point velocity of
@@ -125,8 +132,8 @@ def test_frozen_state_forces_agree_term_by_term(base, tmp_path):
         assert np.abs(th - tl).max() <= 1e-11 * max(np.abs(th).max(), 1.0)
 
 
-@pytest.mark.parametrize("base, mu_r", [(CONE, 0.0), (CONE, 0.2), (WEDGE, 0.1)], ids=["cone", "cone-rolling",
-                                                                                       "wedge-rolling"])
+@pytest.mark.parametrize("base, mu_r", [(CONE, 0.0), (CONE, 0.2), (WEDGE, 0.1), (SLOT, 0.1)],
+                         ids=["cone", "cone-rolling", "wedge-rolling", "slot-rolling"])
 def test_trajectories_agree_to_round_off_with_lammps_conventions(base, mu_r, tmp_path):
     """From a frozen state at rest, hopper with LAMMPS's conventions (run.dashpot_velocity = "half_step" and
     contact.LAMMPS_CONVENTIONS) and LAMMPS run the same 1000 steps: positions agree to round-off (measured 1e-12;
@@ -215,6 +222,19 @@ def test_engines_agree_on_the_discharge_rate_over_fill_seeds(tmp_path):
     combined = math.hypot(*errors.values())
     assert abs(means["hopper"] - means["lammps"]) < 2 * combined
     assert means["hopper"] == pytest.approx(means["lammps"], rel=0.1)
+
+
+@pytest.mark.slow  # a 500-sphere slot discharge on each engine
+def test_engines_agree_on_the_slot_rate_per_metre_of_depth(tmp_path):
+    """A slot hopper (spheres in a wedge, periodic depth 4 d, μ_r = 0.1): the same discharge rate per metre of depth
+    from hopper and from `--engine lammps` (`boundary f p f`, tilted prism walls), within two combined standard
+    errors of the two rates."""
+    sc = scene_from_dict(scene_with(SLOT, {"rolling_friction": 0.1}))
+    mine = Simulation(sc).run()
+    out, fields = run_scene(sc, str(tmp_path / "slot.lmp"), ranks=1)
+    assert mine.status == out["status"] == "measured" and fields is not None
+    combined = math.hypot(mine.mass_flow_rate_error, out["mass_flow_rate_error"])
+    assert abs(mine.mass_flow_rate - out["mass_flow_rate"]) < 2 * combined
 
 
 def test_a_state_goes_to_lammps_and_comes_back_unchanged(tmp_path):
