@@ -24,6 +24,7 @@ import math
 import numba as nb
 import numpy as np
 
+from hopper.dem.cells import minimum_image
 from hopper.dem.walls import wall_distance
 from hopper.flow import correlations
 
@@ -296,9 +297,10 @@ def bulk_solid_fraction(x: np.ndarray, rad: np.ndarray, active: np.ndarray, dim:
 
 
 @nb.njit(cache=True)
-def max_overlap(x, rad, active, nb_start, nb_j, wmask, walls):
+def max_overlap(x, rad, active, nb_start, nb_j, wmask, walls, g):
     """The largest overlap of a particle with another (over the smaller of their diameters) and with a wall (over
-    its diameter), from the neighbour lists and wall masks: (pair, wall)."""
+    its diameter), from the neighbour lists and wall masks: (pair, wall). Pairs are taken to the nearest image of
+    the grid `g`'s period (hopper.dem.cells)."""
     pair = 0.0
     wall = 0.0
     for i in range(x.shape[0]):
@@ -307,7 +309,7 @@ def max_overlap(x, rad, active, nb_start, nb_j, wmask, walls):
         for k in range(nb_start[i], nb_start[i + 1]):
             j = nb_j[k]
             dx = x[i, 0] - x[j, 0]
-            dy = x[i, 1] - x[j, 1]
+            dy, _ = minimum_image(x[i, 1] - x[j, 1], g)
             dz = x[i, 2] - x[j, 2]
             ov = (rad[i] + rad[j] - math.sqrt(dx * dx + dy * dy + dz * dz)) / (2.0 * min(rad[i], rad[j]))
             pair = max(pair, ov)

@@ -215,7 +215,7 @@ class Simulation:
                 "settled: they moved too far in one step for the contacts to stop them (contact.stiffness, "
                 "wall_contact.stiffness, fill.velocity, run.dt)")
         pair, wall = measure.max_overlap(a["x"], a["rad"], a["active"], a["nb_start"], a["nb_j"], a["wmask"],
-                                         a["walls"])
+                                         a["walls"], a["g"])
         worst = max(pair, wall)
         if worst > MAX_OVERLAP:
             table = "contact" if pair >= wall else "wall_contact"

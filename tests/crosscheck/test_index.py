@@ -25,8 +25,8 @@ def _cone_accumulator(velocity):
     n = len(x)
     layout = measure.field_layout(3, 1.0, R0 + HEIGHT * TAN_T + 1.0, HEIGHT + 1.0)
     acc = np.zeros(layout["size"])
-    measure.sample(x, v, np.full(n, 0.5), np.ones(n), np.ones(n, np.int8), 3, False, 1.0, layout["nr"], layout["nh"], R0,
-                   TAN_T, HEIGHT, BAND, acc)
+    measure.sample(x, v, np.full(n, 0.5), np.ones(n), np.ones(n, np.int8), 3, False, 1.0, layout["nr"], layout["nh"],
+                   R0, TAN_T, HEIGHT, BAND, acc)
     return acc, layout
 
 

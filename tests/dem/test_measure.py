@@ -151,9 +151,19 @@ def test_max_overlap_of_particles_and_walls():
     s = make_system(3, [[0, 0, 0.45], [0.9, 0, 0.45], [3, 0, 0.3]], [0.5, 0.5, 0.4],
                     walls=[Wall("plane", (0, 0, 0), (0, 0, 1), "floor")])
     a = s.arrays
-    pair, wall = measure.max_overlap(a["x"], a["rad"], a["active"], a["nb_start"], a["nb_j"], a["wmask"], a["walls"])
+    pair, wall = measure.max_overlap(a["x"], a["rad"], a["active"], a["nb_start"], a["nb_j"], a["wmask"], a["walls"],
+                                     a["g"])
     assert pair == pytest.approx(0.1 / 1.0)  # 0.1 overlap over the smaller diameter, 1.0
     assert wall == pytest.approx(0.1 / 0.8)  # the third particle: 0.1 into the floor over its diameter 0.8
+
+
+def test_max_overlap_across_a_periodic_boundary():
+    """Two spheres 0.9 apart through y = ±L/2 (period L = 6): overlap 0.1 of a diameter, as side by side."""
+    from .test_integrate import L, periodic_system
+    a = periodic_system([[0.0, L / 2 - 0.45, 0.0], [0.0, -L / 2 + 0.45, 0.0]], [0.5, 0.5]).arrays
+    pair, _ = measure.max_overlap(a["x"], a["rad"], a["active"], a["nb_start"], a["nb_j"], a["wmask"], a["walls"],
+                                  a["g"])
+    assert pair == pytest.approx(0.1)
 
 
 def test_solid_fraction_of_a_uniform_layer():

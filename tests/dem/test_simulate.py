@@ -305,7 +305,8 @@ def test_the_static_overlap_estimate_is_the_scale_of_the_settled_overlaps():
     while not sim._settled():
         s.advance(sim.chunk)
     a = s.arrays
-    pair, wall = measure.max_overlap(a["x"], a["rad"], a["active"], a["nb_start"], a["nb_j"], a["wmask"], a["walls"])
+    pair, wall = measure.max_overlap(a["x"], a["rad"], a["active"], a["nb_start"], a["nb_j"], a["wmask"], a["walls"],
+                                     a["g"])
     est = sim.scene.static_overlap()  # over the smallest diameter; max_overlap: over the pair's smaller one
     assert est["contact"] <= max(pair, wall) <= 30 * est["contact"]
 
