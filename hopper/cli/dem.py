@@ -16,7 +16,7 @@ EXIT_NO_RATE = 3
 
 @main.group()
 def dem() -> None:
-    """Discrete element simulation of hopper discharge (2D discs in a wedge, 3D spheres in a cone)."""
+    """Discrete element simulation of hopper discharge (2D discs in a wedge, 3D spheres in a cone or a slot)."""
 
 
 def _g(x: float | None, fmt: str = ".4g") -> str:

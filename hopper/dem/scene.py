@@ -13,7 +13,7 @@ per metre of depth (the mass discharged over the depth) and its fields are in th
 
 Tables and keys (defaults in brackets; see examples/dem-wedge.toml):
 
-[scene]         dimension (2 discs in a wedge, 3 spheres in a cone), seed [0], gravity [9.80665], name
+[scene]         dimension (2 discs in a wedge, 3 spheres in a cone or a wedge: hopper.geometry), seed [0], gravity [9.80665], name
 [particles]     count, diameter (mean, m), dispersity [0]: diameters uniform in d (1 ± dispersity), density (kg/m³)
 [contact]       stiffness, friction, restitution [1] or damping_rate, tangential_stiffness_ratio [2/7],
                 tangential_damping_ratio [0.5], hertz [false], hertz_reference_speed (m/s, needed with hertz),
@@ -303,7 +303,7 @@ class Scene:
 
     @property
     def top_radius(self) -> float:
-        """Wall radius (3D) or half-width (2D) at the top of the converging section (the bin's)."""
+        """Wall radius (a cone) or half-width (a wedge) at the top of the converging section (the bin's)."""
         if self.flat:
             return 0.5 * self.width
         return 0.5 * self.outlet + self.height * math.tan(self.theta)

@@ -340,3 +340,19 @@ def test_a_slot_keeps_its_spheres_within_its_depth(boundary):
     r = sim.run(progress=check)
     assert r.status == "measured" and r.mass_flow_rate > 0
     assert len(worst) > 100 and max(worst) <= 0.5 * sc.depth
+
+
+@pytest.mark.parametrize("boundary", ["periodic", "walls"])
+def test_slot_reinsertion_keeps_the_spheres_in_play_inside_the_walls_and_the_depth(boundary):
+    """run.reinsert in a slot: the spheres that leave come back (into the box |x| < radius, |y| < L/2 at the top of
+    the pour) and stay inside the inclined walls and the depth."""
+    sc = slot(4.0, boundary, run__reinsert=True, run__discharge_time=30.0, measure__window=[0.1, 1.5])
+    sim = Simulation(sc)
+    r = sim.run()
+    s = sim.system
+    assert r.discharged_mass * sc.depth > 0.5 * sim.m0  # per metre of depth: a good part went through ...
+    assert s.n_active + s.cnt[K.PENDING] == sc.count and s.n_active > 0.8 * sc.count  # ... and came back
+    live = s.in_play()
+    radial, h = sc.flow_coordinates(s.x[live])
+    assert np.all((radial + s.rad[live] <= sc.wall_radius(np.clip(h, 0, None)) + 0.01) | (h < 0))
+    assert np.all(np.abs(s.x[live, 1]) <= 0.5 * sc.depth)
