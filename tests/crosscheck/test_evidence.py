@@ -22,8 +22,10 @@ def test_the_points_are_the_tables_of_docs_crosscheck():
     summaries = evidence.summaries_from_points()
     assert len(summaries) == len(BLOCKS) == 5
     for summary, (_, body) in zip(summaries, BLOCKS):
-        table = re.findall(r"\| (\d+)° \| \d+ \| (mass|funnel) \| [\d. ±]+ \| ([\d.]+) ± [\d.]+ \|", body)
-        assert [(p["half_angle"], p["flow_pattern"], p["dimensionless_discharge"]) for p in summary["points"]] == [
+        table = re.findall(r"\| (\d+)° \| \d+ \| (?:\d/\d \| )?(mass|funnel) \| [\d. ±]+(?:\(s [\d.]+\) )?\| "
+                           r"([\d.]+) ± [\d.]+", body)  # an ensemble's table has a seeds column and the scatter (s …)
+        assert [(p["half_angle"], p["flow_pattern"], round(p["dimensionless_discharge"], 3))  # as the tables print it
+                for p in summary["points"]] == [
             (float(t), pattern, float(v)) for t, pattern, v in table]
         phi, phi_w = re.search(r"φ = ([\d.]+) ± [\d.]+°, φ_w = ([\d.]+)", body).groups()
         assert summary["material"] == {"phi": float(phi), "phi_w": float(phi_w)}
