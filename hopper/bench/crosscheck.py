@@ -102,7 +102,7 @@ def run_bench(scene_file: str, jobs: int = 1, progress: Callable[[str], None] | 
                          "index_relative_error": index_rel,
                          "rate_wall_time_to": _cost(w, w["mass_flow_rate"], w["mass_flow_rate_error"]),
                          "index_wall_time_to": _cost(w, w["mass_flow_index"], w["index_error"])})
-    return {"scene": base.name, "dimension": base.dim,
+    return {"scene": base.name, "dimension": base.dim, "geometry": base.geometry,
             "half_angle": base.half_angle_deg, "cases": rows,
             "targets": list(TARGETS), "model": "dem", **machine()}
 

@@ -255,7 +255,7 @@ def run_scene_seeds(path: str, seeds: int = 5, ranks: int = 1, progress: Callabl
                 and r["lammps"]["mass_flow_rate"] is not None]
     if len(measured) < 2:
         raise DemRunFailed(f"{path}: fewer than two seeds measured a discharge rate on both engines")
-    return {"scene_file": path, "particles": base.count, "dimension": base.dim, "ranks": ranks,
+    return {"scene_file": path, "particles": base.count, "dimension": base.dim, "geometry": base.geometry, "ranks": ranks,
             "lammps_conventions": lammps_conventions, "seeds": rows,
             **agreement([r["hopper"]["mass_flow_rate"] for r in measured],
                         [r["lammps"]["mass_flow_rate"] for r in measured]), **machine()}

@@ -240,4 +240,4 @@ def bench_crosscheck(scene_file: str, jobs: int | None, markdown: bool, as_json:
     from hopper.bench.crosscheck import format_bench, run_bench
 
     data = run_bench(scene_file, jobs or os.cpu_count() or 1, progress=lambda msg: click.echo(msg, err=True))
-    emit(data, as_json, format_bench(data, markdown), plane=data["dimension"] == 2)
+    emit(data, as_json, format_bench(data, markdown), plane=data["geometry"] == "wedge")

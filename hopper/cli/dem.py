@@ -275,7 +275,7 @@ def bench_dem(as_json: bool, particles: int, settle_steps: int, discharge_steps:
     elif scene_file is not None:
         data = bench_module.run_scene_seeds(scene_file, seeds, ranks, progress=say,
                                             lammps_conventions=lammps_conventions)
-        plane = data["dimension"] == 2
+        plane = data["geometry"] == "wedge"
         units = {k: "kg/(s·m)" if plane else "kg/s" for k in bench_module.RATE_KEYS}
         text = bench_module.format_seeds(data, markdown)
     elif seeds is not None:
