@@ -8,7 +8,9 @@ same way: a point that raises a HopperError comes back as that error, Ctrl-C can
 * Dask (`--scheduler ADDRESS`, the optional extra `hopper[dask]`): the points run on the workers of an existing
   `dask.distributed` cluster, through `Client.get_executor`. The workers write each point's checkpoint where the
   sweep's output directory is, so on several machines that directory must be on a file system they share; a
-  worker must have the same hopper version installed.
+  worker must have the same hopper version installed. Ctrl-C cancels the points not yet started; one already
+  running on a worker may run on there (Dask does not interrupt a running task), and a rerun resumes it from its
+  checkpoint.
 """
 from __future__ import annotations
 
