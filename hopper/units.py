@@ -206,6 +206,8 @@ UNITS.update({
     "wall_shear_stress_error": "kPa", "plate_particles": DIMENSIONLESS, "sliding_velocity": "m/s",
     "wall_friction_coefficient": DIMENSIONLESS, "phi_w_bound": "deg", "pressure": "kPa", "pressure_source": TEXT,
     "scene_stress": "kPa", "stiffness_number": DIMENSIONLESS, "dimension": DIMENSIONLESS,
+    "quick_bias": "deg", "quick_bias_error": "deg", "quick_bias_reason": TEXT,
+    "quick_bias_error_reason": TEXT, "phi_seed_spread": "deg", "phi_seed_spread_reason": TEXT,
     # parameters: the two contact laws (hopper.dem.contact.ContactLaw.to_dict; stiffness N/m, or for Hertz N/m² in
     # 3D and N/m³ per metre of depth in 2D) and the protocol (slides in mean particle diameters)
     "contact": TEXT, "wall_contact": TEXT, "stiffness": ("N/m", "N/m²", "N/m³"), "friction": DIMENSIONLESS,

@@ -122,6 +122,7 @@ class Protocol:
     slide: float = 0.6
     wall_blocks: int = 3
     wall: bool = True
+    quick: bool = False  # `--quick`: its results state QUICK_PHI_BIAS in their message
 
     def bulk_count(self, dim: int) -> int:
         return self.particles if self.particles is not None else (600 if dim == 2 else 400)
@@ -142,18 +143,66 @@ class Protocol:
                 "preshear_strain": self.preshear_strain, "transient_strain": self.transient_strain,
                 "strain": self.strain, "blocks": self.blocks, "load_factors": list(self.loads),
                 "run_in_slide": self.run_in_slide, "transient_slide": self.transient_slide, "slide": self.slide,
-                "wall_blocks": self.wall_blocks}
+                "wall_blocks": self.wall_blocks, "quick": self.quick}
 
 
 #: a first look: fewer particles, shorter strains (`--quick`)
 QUICK = Protocol(particles=None, wall_particles=None, preshear_strain=0.6, transient_strain=0.05, strain=0.3,
-                 blocks=3, run_in_slide=2.0, transient_slide=0.1, slide=0.3, wall_blocks=3)
+                 blocks=3, run_in_slide=2.0, transient_slide=0.1, slide=0.3, wall_blocks=3, quick=True)
 QUICK_PARTICLES = {2: 300, 3: 250}
 QUICK_WALL_PARTICLES = {2: 150, 3: 300}
 
 
 def quick_protocol(dim: int) -> Protocol:
     return replace(QUICK, particles=QUICK_PARTICLES[dim], wall_particles=QUICK_WALL_PARTICLES[dim])
+
+
+# Repeatability, measured (DEM results of this contact model, not corrections): `hopper dem calibrate` without its
+# wall test (Protocol(wall=False), which leaves φ unchanged: the bulk cell runs first, from its own seed) on one
+# material only, REPEATABILITY_MATERIAL, at its default pressure; 2026-12-20, docs/reference.md §13.4 gives the runs
+# and the commands. Discs: not measured.
+REPEATABILITY_MATERIAL = ("the spheres of examples/crosscheck-cone.toml (μ* 0.4, μ_r 0.05, stiffness number "
+                          "1000)")
+#: --quick's bias on φ (deg): the mean φ of the quick protocol minus that of the full one over the same fill seeds
+#: (scene.seed), and its standard error
+QUICK_PHI_BIAS = {3: (1.2, 0.4)}
+#: the spread of the full protocol's φ (deg) over fill seeds: the sample standard deviation, and the seeds it is of
+PHI_SEED_SPREAD = {3: (0.5, 5)}
+
+
+def quick_bias(protocol: Protocol, dim: int) -> dict:
+    """What is known of the bias of a quick calibration's φ (QUICK_PHI_BIAS): quick_bias and quick_bias_error (deg)
+    with their reasons ("" when measured), and `note`, the sentence a quick result carries in its message."""
+    if not protocol.quick:
+        return _no_bias("the full protocol (no --quick)", "")
+    bias, error = QUICK_PHI_BIAS[3]
+    measured = (f"{bias:+.1f} ± {error:.1f}° from the full protocol's on {REPEATABILITY_MATERIAL} (DEM, "
+                "docs/reference.md §13.4)")
+    advice = "; its stated error leaves this out: calibrate without --quick for a φ to design with"
+    if dim not in QUICK_PHI_BIAS:
+        return _no_bias("not measured for discs",
+                        f"quick protocol, a first look: its bias is not measured for discs (spheres: {measured})"
+                        + advice)
+    return {"quick_bias": bias, "quick_bias_error": error, "quick_bias_reason": "", "quick_bias_error_reason": "",
+            "note": f"quick protocol, a first look: its φ came out {measured}" + advice}
+
+
+def _no_bias(reason: str, note: str) -> dict:
+    return {"quick_bias": None, "quick_bias_error": None, "quick_bias_reason": reason,
+            "quick_bias_error_reason": reason, "note": note}
+
+
+def seed_spread(dim: int) -> dict:
+    """The full protocol's spread of φ over fill seeds (PHI_SEED_SPREAD, deg) as phi_seed_spread with its reason,
+    and `note`, the sentence error_method ends with: the stated phi_error is the block error of one seed."""
+    if dim not in PHI_SEED_SPREAD:
+        return {"phi_seed_spread": None, "phi_seed_spread_reason": "not measured for discs",
+                "note": "; not included: the spread over fill seeds (scene.seed), not measured for discs"}
+    spread, seeds = PHI_SEED_SPREAD[dim]
+    return {"phi_seed_spread": spread, "phi_seed_spread_reason": "",
+            "note": (f"; not included: the spread over fill seeds (scene.seed), a standard deviation of {spread:.1f}° "
+                     f"over {seeds} seeds on {REPEATABILITY_MATERIAL} (phi_seed_spread; DEM, docs/reference.md "
+                     "§13.4)")}
 
 
 # ---------------------------------------------------------------------------------------------- stress → φ
@@ -425,6 +474,7 @@ class Calibration:
     def to_dict(self) -> dict:
         fast, slow = self.rates
         wall = self.wall.to_dict() if self.wall is not None else None
+        spread = seed_spread(self.dim)
         return {
             "model": ("hopper DEM calibration: Lees-Edwards simple shear at constant normal stress (phi, bulk density) "
                       "and a layer sliding along a flat wall under several normal loads (phi_w); "
@@ -443,7 +493,7 @@ class Calibration:
                              f"({self.protocol.wall_blocks} blocks of "
                              f"{self.protocol.slide / self.protocol.wall_blocks:.3g} diameters of sliding per wall "
                              "load); phi, solid fraction and bulk density: inverse-variance weighted means of the "
-                             "two rates"),
+                             "two rates" + spread["note"]),
             "rates": [r.to_dict() for r in self.rates],
             "wall": wall, "wall_reason": "" if wall else NO_WALL_TEST,
             "wall_friction_coefficient": self.wall_friction,
@@ -452,6 +502,8 @@ class Calibration:
             "scene_stress": self.scene_stress / 1e3, "stiffness_number": self.stiffness_number,
             "dimension": self.dim, "particles": self.particles, "dt": self.dt, "steps": self.steps,
             "wall_time": self.wall_time, "message": self.message,
+            **{k: v for k, v in quick_bias(self.protocol, self.dim).items() if k != "note"},
+            **{k: v for k, v in spread.items() if k != "note"},
             "parameters": {"contact": self.particle_law.to_dict(), "wall_contact": self.wall_law.to_dict(),
                            "density": self.density, "particle_diameter": self.diameter,
                            "dispersity": self.dispersity, "protocol": self.protocol.to_dict(),
@@ -852,6 +904,8 @@ def calibrate(scene: Scene, protocol: Protocol | None = None,
                    f"{slow.inertial_number:.3g}; the flow may not be steady yet (raise --strain)")
     if wall is not None and wall_message(wall):
         message += ("; " if message else "") + wall_message(wall)
+    if protocol.quick:
+        message += ("; " if message else "") + quick_bias(protocol, scene.dim)["note"]
     if scene.dim == 2 and scene.dispersity == 0:
         message += ("; " if message else "") + ("monodisperse discs crystallise under shear: φ is that of the "
                                                  "crystallised packing")

@@ -460,3 +460,64 @@ def test_cli_unbounded_calibrations_are_one_line_and_exit_2(tmp_path, no_cells, 
     assert r.exit_code == 2, (r.output, r.exception)
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("hopper: error:") and needle in lines[0], r.stderr
+
+
+# ---------------------------------------------------------------------------------------------- what a result states
+def _rates(sc, p):
+    """Two stand-in RateResults (no cell is sheared): what calibrate() reports around them is under test."""
+    rate = C.RateResult(
+        inertial_number=1e-3, shear_rate=1.0, strain=1.0, steps=1, phi=24.0, phi_error=0.3, stress_ratio=0.4,
+        stress_ratio_error=0.01, solid_fraction=0.58, solid_fraction_error=1e-3, normal_stress=p, principal_angle=45.0,
+        normal_stress_difference=0.0, intermediate=0.3 if sc.dim == 3 else None,
+        intermediate_reason="" if sc.dim == 3 else "plane flow", kinetic_fraction=0.0, coordination_number=4.0,
+        phi_plane=True, block_phi=(24.0, 24.0))
+    return (rate, replace(rate, inertial_number=5e-4)), 200, 1
+
+
+@pytest.fixture
+def no_shearing(monkeypatch):
+    """calibrate() without its cells: measure_phi returns stand-in rates at the protocol's pressure."""
+    monkeypatch.setattr(C, "measure_phi", lambda sc, protocol, p, dt, progress=None: _rates(sc, p))
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_a_result_states_the_measured_seed_spread_and_a_quick_one_its_bias(no_shearing, nulls_without_reason, dim):
+    sc = scene(dim)
+    p = pressure(sc)
+    quick = C.calibrate(sc, replace(C.quick_protocol(dim), pressure=p, wall=False)).to_dict()
+    full = C.calibrate(sc, replace(C.Protocol(), pressure=p, wall=False)).to_dict()
+    assert quick["parameters"]["protocol"]["quick"] and not full["parameters"]["protocol"]["quick"]
+    bias, error = C.QUICK_PHI_BIAS[3]
+    assert error > 0  # measured over seeds (docs/reference.md §13.4)
+    stated = f"{bias:+.1f} ± {error:.1f}°"
+    assert stated in quick["message"] and C.REPEATABILITY_MATERIAL in quick["message"]
+    assert "quick" not in full["message"] and full["quick_bias"] is None and full["quick_bias_reason"]
+    if dim == 3:
+        assert (quick["quick_bias"], quick["quick_bias_error"]) == (bias, error)
+        spread, seeds = C.PHI_SEED_SPREAD[3]
+        assert spread > 0 and seeds >= 3
+        # one seed's block error leaves out the spread over seeds, and says so
+        assert full["phi_seed_spread"] == spread and f"{spread:.1f}° over {seeds} seeds" in full["error_method"]
+    else:
+        assert quick["quick_bias"] is None and "discs" in quick["quick_bias_reason"]
+        assert full["phi_seed_spread"] is None and "discs" in full["phi_seed_spread_reason"]
+    for data in (quick, full):
+        assert nulls_without_reason(data) == []
+        for key in units._keys(data):
+            assert key in units.UNITS, key
+
+
+@pytest.mark.parametrize("dim", [2, 3])
+def test_the_stiffness_number_reported_is_that_of_the_cell(no_shearing, dim):
+    """κ = K/(P d^(dim−2)) for linear contacts (docs/reference.md §13.2), at the pressure the cell was sheared at:
+    the one given, or the default one."""
+    sc = scene(dim)
+    k, d = sc.particle_law.stiffness, sc.diameter
+    p = pressure(sc, 500.0)
+    given = C.calibrate(sc, replace(C.quick_protocol(dim), pressure=p, wall=False)).to_dict()
+    assert given["pressure"] == pytest.approx(p / 1e3)  # kPa
+    assert given["stiffness_number"] == pytest.approx(k / (p * d ** (dim - 2)), rel=1e-12)
+    default = C.calibrate(sc, replace(C.quick_protocol(dim), wall=False)).to_dict()
+    p = default["pressure"] * 1e3
+    assert p == pytest.approx(C.default_pressure(sc)[0])
+    assert default["stiffness_number"] == pytest.approx(k / (p * d ** (dim - 2)), rel=1e-12)
