@@ -81,7 +81,8 @@ def calibrate_with_progress(scene, protocol, as_json: bool):
 @click.argument("scene_file", type=click.Path(dir_okay=False))
 @options.JSON
 @click.option("--quick", is_flag=True, help="a first look in under a minute: fewer particles, shorter strains, "
-                                            "cruder errors")
+                                            "cruder errors; the result states the bias and the seed spread "
+                                            "measured for it (docs/reference.md §13.4)")
 @click.option("--pressure", type=float, default=None, callback=_positive_finite,
               help="normal stress of the shear cells (default: the scene's stress level, the fill's weight over the "
                    "widest cross-section, raised where needed to stiffness number 1000) [kPa]")

@@ -45,7 +45,9 @@ the 2D DEM), from the same blocks as φ.
 **Errors** are standard errors of the means of consecutive blocks of equal strain (per rate) or sliding distance
 (per load), which treats the blocks as independent (docs/reference.md §13.4: the block length against the
 correlation of the stress). The two rates must agree within two combined standard errors (`rates_agree`); `phi`
-is their inverse-variance weighted mean.
+is their inverse-variance weighted mean. The error is that of one packing: the spread of φ over fill seeds, and
+`--quick`'s bias against the full protocol, measured on one sphere material (PHI_SEED_SPREAD, QUICK_PHI_BIAS;
+DEM), are stated beside it, not added to it.
 
 Units: SI (or the scene's consistent set); stresses in Pa inside, kPa in the results' JSON.
 """
@@ -165,9 +167,13 @@ REPEATABILITY_MATERIAL = ("the spheres of examples/crosscheck-cone.toml (μ* 0.4
                           "1000)")
 #: --quick's bias on φ (deg): the mean φ of the quick protocol minus that of the full one over the same fill seeds
 #: (scene.seed), and its standard error
-QUICK_PHI_BIAS = {3: (1.2, 0.4)}
-#: the spread of the full protocol's φ (deg) over fill seeds: the sample standard deviation, and the seeds it is of
-PHI_SEED_SPREAD = {3: (0.5, 5)}
+QUICK_PHI_BIAS = {3: (0.79, 0.54)}
+#: the spread of φ (deg) over fill seeds, per protocol: the sample standard deviation, and the seeds it is of
+PHI_SEED_SPREAD = {3: {"full": (0.61, 6), "quick": (1.17, 6)}}
+
+
+def _protocol_name(protocol: Protocol) -> str:
+    return "quick" if protocol.quick else "full"
 
 
 def quick_bias(protocol: Protocol, dim: int) -> dict:
@@ -176,9 +182,11 @@ def quick_bias(protocol: Protocol, dim: int) -> dict:
     if not protocol.quick:
         return _no_bias("the full protocol (no --quick)", "")
     bias, error = QUICK_PHI_BIAS[3]
-    measured = (f"{bias:+.1f} ± {error:.1f}° from the full protocol's on {REPEATABILITY_MATERIAL} (DEM, "
-                "docs/reference.md §13.4)")
-    advice = "; its stated error leaves this out: calibrate without --quick for a φ to design with"
+    quick, full = (PHI_SEED_SPREAD[3][name][0] for name in ("quick", "full"))
+    measured = (f"{bias:+.1f} ± {error:.1f}° from the full protocol's on {REPEATABILITY_MATERIAL}, and it scattered "
+                f"over fill seeds by {quick:.1f}° against the full protocol's {full:.1f}° (DEM, docs/reference.md "
+                "§13.4)")
+    advice = "; its stated error leaves both out: calibrate without --quick for a φ to design with"
     if dim not in QUICK_PHI_BIAS:
         return _no_bias("not measured for discs",
                         f"quick protocol, a first look: its bias is not measured for discs (spheres: {measured})"
@@ -192,13 +200,13 @@ def _no_bias(reason: str, note: str) -> dict:
             "quick_bias_error_reason": reason, "note": note}
 
 
-def seed_spread(dim: int) -> dict:
-    """The full protocol's spread of φ over fill seeds (PHI_SEED_SPREAD, deg) as phi_seed_spread with its reason,
-    and `note`, the sentence error_method ends with: the stated phi_error is the block error of one seed."""
+def seed_spread(protocol: Protocol, dim: int) -> dict:
+    """The protocol's spread of φ over fill seeds (PHI_SEED_SPREAD, deg) as phi_seed_spread with its reason, and
+    `note`, the sentence error_method ends with: the stated phi_error is the block error of one seed."""
     if dim not in PHI_SEED_SPREAD:
         return {"phi_seed_spread": None, "phi_seed_spread_reason": "not measured for discs",
                 "note": "; not included: the spread over fill seeds (scene.seed), not measured for discs"}
-    spread, seeds = PHI_SEED_SPREAD[dim]
+    spread, seeds = PHI_SEED_SPREAD[dim][_protocol_name(protocol)]
     return {"phi_seed_spread": spread, "phi_seed_spread_reason": "",
             "note": (f"; not included: the spread over fill seeds (scene.seed), a standard deviation of {spread:.1f}° "
                      f"over {seeds} seeds on {REPEATABILITY_MATERIAL} (phi_seed_spread; DEM, docs/reference.md "
@@ -474,7 +482,7 @@ class Calibration:
     def to_dict(self) -> dict:
         fast, slow = self.rates
         wall = self.wall.to_dict() if self.wall is not None else None
-        spread = seed_spread(self.dim)
+        spread = seed_spread(self.protocol, self.dim)
         return {
             "model": ("hopper DEM calibration: Lees-Edwards simple shear at constant normal stress (phi, bulk density) "
                       "and a layer sliding along a flat wall under several normal loads (phi_w); "

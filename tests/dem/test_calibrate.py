@@ -494,10 +494,11 @@ def test_a_result_states_the_measured_seed_spread_and_a_quick_one_its_bias(no_sh
     assert "quick" not in full["message"] and full["quick_bias"] is None and full["quick_bias_reason"]
     if dim == 3:
         assert (quick["quick_bias"], quick["quick_bias_error"]) == (bias, error)
-        spread, seeds = C.PHI_SEED_SPREAD[3]
-        assert spread > 0 and seeds >= 3
-        # one seed's block error leaves out the spread over seeds, and says so
-        assert full["phi_seed_spread"] == spread and f"{spread:.1f}° over {seeds} seeds" in full["error_method"]
+        # one seed's block error leaves out the spread over seeds, and says so, for each protocol its own
+        for data, name in ((full, "full"), (quick, "quick")):
+            spread, seeds = C.PHI_SEED_SPREAD[3][name]
+            assert spread > 0 and seeds >= 3
+            assert data["phi_seed_spread"] == spread and f"{spread:.1f}° over {seeds} seeds" in data["error_method"]
     else:
         assert quick["quick_bias"] is None and "discs" in quick["quick_bias_reason"]
         assert full["phi_seed_spread"] is None and "discs" in full["phi_seed_spread_reason"]
