@@ -88,7 +88,10 @@ def write_atomically(path: str | os.PathLike, write: Callable[[str], None], what
     """Call write(temporary_path), then rename the temporary file onto `path`; OSError becomes InvalidInput."""
     target = Path(os.fspath(path))
     folder = target.parent if str(target.parent) else Path(".")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+    try:  # a missing or unwritable folder is the user's error too
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+    except OSError as exc:
+        raise InvalidInput(f"{what} {str(target)!r}: {exc.strerror or exc}") from None
     os.close(fd)
     try:
         write(tmp)

@@ -124,8 +124,11 @@ def discharge_evidence_command(summaries, output, markdown, points_out, as_json)
     SUMMARIES: sweeps' summary.json files (`hopper crosscheck`, with or without --outlets) or points CSVs in the
     package's form; none: the sweeps whose DEM points the package holds (hopper/data/crosscheck_dem_points.csv)."""
     from hopper.crosscheck.evidence import evidence_rows, markdown as table, points_csv, sweeps, to_csv
-    from hopper.files import check_not_inputs, write_text
+    from hopper.files import check_not_inputs, check_output, write_text
 
+    for path, what in ((output, "--output"), (points_out, "--points-out")):
+        if path:
+            check_output(path, what=what)
     check_not_inputs([path for path in (output, points_out) if path], list(summaries), "--output/--points-out")
     found = sweeps(tuple(summaries))
     rows = [row for s in found for row in evidence_rows(s)]

@@ -108,3 +108,18 @@ def test_bench_reports_every_model_with_its_difference_from_mcjs(tmp_path):
     assert models["mcjs"]["score"]["rms_relative_error"] == pytest.approx(abs(mcjs - 1.0))
     assert models["beverloo"]["values"][0] > 0          # the default particle diameter, 2.3 mm
     assert data["table_cells"] == 4 and data["table_time"] > 0 and data["units"]["table_time"] == "s"
+
+
+def test_discharge_evidence_into_a_missing_folder_is_one_line(tmp_path, user_error):
+    """Found by tests/cli/test_fuzz_cli.py: an output in a folder that does not exist was a FileNotFoundError."""
+    for option in ("--output", "--points-out"):
+        user_error(CliRunner().invoke(main, ["discharge-evidence", option, str(tmp_path / "missing" / "x.csv")]),
+                   option)
+
+
+def test_an_atomic_write_into_a_missing_folder_is_invalid_input(tmp_path):
+    from hopper.errors import InvalidInput
+    from hopper.files import write_text
+
+    with pytest.raises(InvalidInput, match="No such file"):
+        write_text(tmp_path / "missing" / "x.txt", "text", "output")
