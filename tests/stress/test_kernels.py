@@ -72,12 +72,15 @@ def compiled() -> dict:
 
 
 def _result(case: str, printed: str):
-    """What a command printed, as text, or as JSON without its own run time ("seconds": not a result)."""
+    """What a command printed, as text, or as JSON without its run times ("seconds", at any depth: not results)."""
     if not case.endswith("--json"):
         return printed
-    data = json.loads(printed)
-    data.pop("seconds", None)
-    return data
+    def timeless(value):
+        if isinstance(value, dict):
+            return {k: timeless(v) for k, v in value.items() if k != "seconds"}
+        return [timeless(v) for v in value] if isinstance(value, list) else value
+
+    return timeless(json.loads(printed))
 
 
 def test_every_printed_digit_of_text_and_json_agrees_with_the_numba_dispatchers(compiled):
