@@ -98,7 +98,8 @@ def point(members: list[dict], threshold: float) -> dict:
 
 def transition(points: list[dict], threshold: float) -> dict:
     """The DEM transition (index.transition) on the points' mean indices, with each seed's own transition and the
-    seeds' interval [lowest, highest] (None, with the reason, for fewer than two seeds that cross)."""
+    seeds' interval [lowest, highest]: None, with the reason, unless every seed (two at least) crosses within the
+    swept range, since a seed that stays on one side puts the interval's end outside it."""
     out = index.transition([p["half_angle"] for p in points], [p["mass_flow_index"] for p in points], threshold)
     by_seed: dict[int, list[tuple[float, float | None]]] = {}
     for p in points:
@@ -111,9 +112,13 @@ def transition(points: list[dict], threshold: float) -> dict:
         per_seed.append({"seed": seed, "transition_angle": t["transition_angle"],
                          "transition_reason": t["transition_reason"]})
     crossing = [s["transition_angle"] for s in per_seed if s["transition_angle"] is not None]
-    interval = [min(crossing), max(crossing)] if len(crossing) >= 2 else None
+    closed = len(crossing) == len(per_seed) and len(crossing) >= 2
+    interval = [min(crossing), max(crossing)] if closed else None
     out.update(seed_transitions=per_seed, transition_seed_interval=interval,
-               transition_seed_interval_reason=None if interval is not None else (
-                   f"{len(crossing)} of {len(per_seed)} seeds cross the threshold within the swept range (an "
-                   "interval needs two)"))
+               transition_seed_interval_reason=None if closed else (
+                   f"{len(crossing)} of {len(per_seed)} seeds cross the threshold within the swept range"
+                   + ("" if len(per_seed) < 2 else "; " + "; ".join(
+                       f"seed {s['seed']}: {s['transition_reason']}" for s in per_seed
+                       if s["transition_angle"] is None))
+                   + " (an interval needs every seed to cross, and two seeds)"))
     return out

@@ -39,6 +39,8 @@ def check_outlets(ratios: Sequence[float]) -> list[float]:
         if not (math.isfinite(r) and r > 1.0):
             raise InvalidInput(f"--outlets: {r:g} is not an outlet size in particle diameters (need more than 1)")
     out = sorted(set(ratios))
+    if len({f"{r:g}" for r in out}) < len(out):
+        raise InvalidInput("--outlets: two sizes agree to six significant figures (their runs would share a file)")
     if len(out) < 3:
         raise InvalidInput(f"--outlets: {len(out)} distinct sizes; the fit of C and k needs at least 3")
     return out
@@ -153,9 +155,13 @@ def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Seq
     half_angles = sweep.check_half_angles(half_angles)
     outlets = check_outlets(outlets)
     setup = sweep.prepare(scene_file, output, quick, calibration_file, seeds, jobs, say, calibrator,
-                          identity_extra={"outlets": outlets})
+                          identity_extra={"outlets": outlets}, warn_clogging=False)
     base, cal = setup.base, setup.calibration
-    swept = {sweep.Run(t, s, r): scenes.with_seed(scenes.at_outlet(base, r, t, cal["solid_fraction"]), s)
+    at = {(t, r): scenes.at_outlet(base, r, t, cal["solid_fraction"]) for t in half_angles for r in outlets}
+    for r in outlets:  # clogging depends on the outlet: warn for each size that the literature says may clog
+        for warning in scenes.clogging_warnings(at[(half_angles[0], r)]):
+            say(f"crosscheck: warning: {warning}")
+    swept = {sweep.Run(t, s, r): scenes.with_seed(at[(t, r)], s)
              for t in half_angles for r in outlets for s in setup.seeds}
     start = time.perf_counter()
     records, _ = sweep.run_all(output, swept, setup.threshold, jobs, scheduler, say, on_point)

@@ -155,6 +155,8 @@ RECORD_OPTIONAL = ("dimensionless_discharge", "dimensionless_discharge_error", "
                    "mass_flow_rate", "mass_flow_rate_error", "bulk_solid_fraction")
 RECORD_NUMBERS = ("half_angle", "particles", "wall_time", "steps")
 RECORD_TEXTS = ("flow_pattern", "status", "reason", "run_end", "source")
+#: texts that may be missing (None): a clogged, stalled or cut-short run has no flow pattern
+RECORD_OPTIONAL_TEXTS = ("flow_pattern",)
 
 
 def record_problem(rec, half_angle: float) -> str:
@@ -167,7 +169,7 @@ def record_problem(rec, half_angle: float) -> str:
             return f"{key} is missing"
         value = rec[key]
         if key in RECORD_TEXTS:
-            if not isinstance(value, str):
+            if not isinstance(value, str) and not (value is None and key in RECORD_OPTIONAL_TEXTS):
                 return f"{key} is not text"
         elif not (value is None and key in RECORD_OPTIONAL) and (
                 isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value)):

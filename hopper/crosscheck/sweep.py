@@ -177,12 +177,15 @@ class Setup:
 
 
 def prepare(scene_file: str, output: str, quick: bool, calibration_file: str | None, seeds: int | None, jobs: int,
-            say: Callable[[str], None], calibrator: Callable | None, identity_extra: dict | None = None) -> Setup:
-    """Check the options, make (or reopen) the output directory, warn of clogging, and calibrate the material once
+            say: Callable[[str], None], calibrator: Callable | None, identity_extra: dict | None = None,
+            warn_clogging: bool = True) -> Setup:
+    """Check the options, make (or reopen) the output directory, warn of clogging at the base scene's outlet
+    (`warn_clogging`; a sweep over outlets warns per outlet), and calibrate the material once
     (or take the given or saved calibration). A directory of another sweep (scene, options, seeds, calibration) is
     refused."""
     if jobs < 1:
         raise InvalidInput(f"--jobs {jobs}: need at least 1")
+    output = os.path.abspath(output)  # the runs' checkpoint paths must mean the same on a Dask worker
     count = DEFAULT_SEEDS[quick] if seeds is None else seeds
     if count < 1:
         raise InvalidInput(f"--seeds {count}: need at least 1")
@@ -202,7 +205,7 @@ def prepare(scene_file: str, output: str, quick: bool, calibration_file: str | N
         os.makedirs(output, exist_ok=True)
         write_json(manifest, {"identity": identity, "version": __version__}, "sweep.json")
     _make_folders(output)
-    for warning in scenes.clogging_warnings(base):
+    for warning in (scenes.clogging_warnings(base) if warn_clogging else []):
         say(f"crosscheck: warning: {warning}")
     cal_path = os.path.join(output, "calibration.json")
     if os.path.exists(cal_path):

@@ -84,10 +84,12 @@ def build(directory: Path, name: str) -> None:
             old.unlink(missing_ok=True)
 
 
-def _build_in_child(directory: Path, name: str) -> str:
-    """Build the module in a child process, its compiler output kept off this process's streams: "" when built, else
-    the reason it was not. The child selects the numba dispatchers (HOPPER_KERNELS=numba), so that nothing it imports
-    starts another build (subprocess is imported here: a warm start does not need it)."""
+def _build_in_child(directory: Path, name: str) -> tuple[str, bool]:
+    """Build the module in a child process, its compiler output kept off this process's streams: ("", False) when
+    built, else (the reason it was not, whether that is for good: a compiler that failed, not a build that timed
+    out or was killed on a busy machine, which the next start tries again). The child selects the numba dispatchers
+    (HOPPER_KERNELS=numba), so that nothing it imports starts another build (subprocess is imported here: a warm start
+    does not need it)."""
     import subprocess
 
     env = {**os.environ, "HOPPER_KERNELS": "numba",
@@ -97,11 +99,11 @@ def _build_in_child(directory: Path, name: str) -> str:
         run = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
                              timeout=BUILD_TIMEOUT)
     except (OSError, subprocess.TimeoutExpired) as exc:
-        return f"the build did not finish: {exc}"
+        return f"the build did not finish: {exc}", False
     if run.returncode != 0:
         lines = (run.stderr or run.stdout).strip().splitlines()
-        return f"the build failed: {lines[-1] if lines else f'exit status {run.returncode}'}"
-    return ""
+        return f"the build failed: {lines[-1] if lines else f'exit status {run.returncode}'}", run.returncode > 0
+    return "", False
 
 
 def _load(path: Path, name: str) -> ModuleType:
@@ -114,9 +116,9 @@ def _load(path: Path, name: str) -> ModuleType:
 def load_or_build() -> tuple[ModuleType | None, str]:
     """(the compiled module for the present sources, ""), building it first if there is none; or (None, why not).
     A build that failed is not tried again for the same sources: its reason is kept beside it (NAME.failed)."""
-    directory, name = cache_dir(), module_name()
-    path, failed = _path(directory, name), directory / (name + ".failed")
     try:
+        directory, name = cache_dir(), module_name()
+        path, failed = _path(directory, name), directory / (name + ".failed")
         if not path.exists():
             if failed.exists():
                 return None, failed.read_text(encoding="utf-8")
@@ -124,11 +126,14 @@ def load_or_build() -> tuple[ModuleType | None, str]:
 
             directory.mkdir(parents=True, exist_ok=True)
             with open(directory / "radial_kernels.lock", "w") as lock:
-                fcntl.flock(lock, fcntl.LOCK_EX)  # one build at a time; who waited finds it built
-                reason = "" if path.exists() else _build_in_child(directory, name)
-            if reason:
-                failed.write_text(reason, encoding="utf-8")
-                return None, reason
+                fcntl.flock(lock, fcntl.LOCK_EX)  # one build at a time; who waited finds it built, or failed
+                if failed.exists():
+                    return None, failed.read_text(encoding="utf-8")
+                reason, for_good = ("", False) if path.exists() else _build_in_child(directory, name)
+                if reason:
+                    if for_good:
+                        failed.write_text(reason, encoding="utf-8")
+                    return None, reason
         return _load(path, name), ""
-    except (OSError, ImportError) as exc:
+    except (OSError, ImportError, RuntimeError) as exc:  # RuntimeError: Path.home() without a home directory
         return None, f"the compiled module did not load: {exc}"

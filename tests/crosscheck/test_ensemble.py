@@ -83,5 +83,18 @@ def test_the_transition_has_the_seeds_interval_around_the_mean_crossing():
     assert out["transition_angle"] == pytest.approx(26.0)
     single = ensemble.transition([ensemble.point([_member(1, index(1, t), half_angle=t)], 0.3)
                                   for t in (20.0, 30.0)], 0.3)
-    assert single["transition_seed_interval"] is None and "an interval needs two" in \
+    assert single["transition_seed_interval"] is None and "and two seeds" in \
         single["transition_seed_interval_reason"]
+
+
+def test_a_seed_that_never_crosses_leaves_the_interval_open():
+    """Found in review: two seeds cross at 35-38° and a third stays in mass flow to 40°: no closed interval (its end
+    lies beyond the sweep), and the reason names the seed."""
+    pts = [ensemble.point([_member(1, 0.5, half_angle=30.0), _member(2, 0.5, half_angle=30.0),
+                           _member(3, 0.6, half_angle=30.0)], 0.3),
+           ensemble.point([_member(1, 0.2, half_angle=40.0), _member(2, 0.25, half_angle=40.0),
+                           _member(3, 0.42, half_angle=40.0)], 0.3)]
+    out = ensemble.transition(pts, 0.3)
+    assert out["transition_seed_interval"] is None
+    assert "2 of 3 seeds cross" in out["transition_seed_interval_reason"]
+    assert "seed 3: mass flow up to the largest half-angle" in out["transition_seed_interval_reason"]

@@ -95,3 +95,25 @@ def test_a_tiny_sweep_over_outlets_fits_each_half_angle(tmp_path, json_vocabular
     with pytest.raises(InvalidInput, match="--outlets"):  # the same directory with other outlets
         outlets.run_outlet_sweep(SCENE, [25.0], [6.0, 8.0, 12.0], str(tmp_path / "o"), quick=True,
                                  calibration_file=CALIBRATION)
+
+
+def test_outlet_sizes_that_would_share_a_file_are_refused():
+    with pytest.raises(InvalidInput, match="six significant figures"):
+        outlets.check_outlets([8.0, 8.0000001, 12.0])
+
+
+def test_a_sweep_over_outlets_warns_of_clogging_per_outlet(tmp_path, monkeypatch):
+    """Found in review: the warning looked only at the base scene's outlet (8 d), not at a swept 4 d."""
+    import json
+
+    cone = str(HERE.parent.parent / "examples" / "crosscheck-cone.toml")
+    said = []
+    monkeypatch.setattr(sweep, "run_all", lambda *a, **k: (_ for _ in ()).throw(KeyboardInterrupt))
+    calibration = tmp_path / "cal.json"
+    calibration.write_text(json.dumps({"phi": 23.6, "phi_error": 0.3, "phi_w": 14.8, "phi_w_error": 0.1,
+                                       "solid_fraction": 0.58, "bulk_density": 1450.0}))
+    with pytest.raises(KeyboardInterrupt):
+        outlets.run_outlet_sweep(cone, [20.0], [4.0, 6.0, 8.0], str(tmp_path / "o"), quick=True,
+                                 calibration_file=str(calibration), progress=said.append)
+    warned = [line for line in said if "warning" in line]
+    assert len(warned) == 1 and "4 particle diameters" in warned[0]

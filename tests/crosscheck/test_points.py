@@ -117,3 +117,15 @@ def test_a_clogged_or_cut_short_point_has_no_flow_pattern_and_is_not_counted(sta
     assert good["flow_pattern"] == "mass" and good["flow_pattern_reason"] is None
     found = index.transition([10.0, 20.0], [good["mass_flow_index"], cut["mass_flow_index"]])
     assert found["transition_angle"] is None and "mass flow up to the largest half-angle, 10°" in found["transition_reason"]
+
+
+def test_a_clogged_run_read_back_is_not_damaged():
+    """Found in review: a clogged run has no flow pattern (None); read back from its point file it must be kept,
+    not run again on every resume as 'flow_pattern is not text'."""
+    from hopper.crosscheck import points as P
+
+    rec = {key: 0.0 for key in P.RECORD_NUMBERS} | {key: None for key in P.RECORD_OPTIONAL} | {
+        key: "x" for key in P.RECORD_TEXTS}
+    rec.update(half_angle=20.0, flow_pattern=None, status="clogged")
+    assert P.record_problem(rec, 20.0) == ""
+    assert P.record_problem({**rec, "status": None}, 20.0) == "status is not text"

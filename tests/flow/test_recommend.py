@@ -51,6 +51,18 @@ def test_the_tolerances_are_the_edges_of_the_evidence():
     assert not beyond.covered and beyond.outside[0].startswith("half-angle 33.5°")
 
 
+def test_a_wall_friction_outside_the_evidence_is_not_covered():
+    """Found in review: φ_w moves every model's rate (mcjs's by 40 % from 5° to 22°), so a row covers a scene only
+    within PHI_TOLERANCE of its φ_w (15° in the made-up rows)."""
+    def at(phi_w):
+        return [discharge(m, phi=30.0, phi_w=phi_w, half_angle=20.0, outlet=0.024, particle_diameter=0.003)
+                for m in ("mcjs", "hourglass", "johanson", "beverloo")]
+
+    assert recommend(at(15.0 + PHI_TOLERANCE - 0.01), "mass", evidence=EVIDENCE).covered
+    far = recommend(at(22.0), "mass", evidence=EVIDENCE)
+    assert not far.covered and far.outside[0].startswith("φ_w = 22°")
+
+
 def test_outside_the_evidence_the_nearest_rows_pick_and_the_band_widens():
     """D/d = 16: outside by a factor 2; the nearest rows (φ = 30°) pick johanson, and its band widens to the largest
     error johanson shows in any row with the size term (0.40 at φ = 45°)."""

@@ -33,10 +33,35 @@ def test_a_failed_build_is_reported_and_not_tried_again_for_the_same_sources(tmp
 
     def fails(directory, name):
         calls.append(name)
-        return "the build failed: no C compiler"
+        return "the build failed: no C compiler", True
 
     monkeypatch.setattr(aot, "cache_dir", lambda: tmp_path)
     monkeypatch.setattr(aot, "_build_in_child", fails)
     assert aot.load_or_build() == (None, "the build failed: no C compiler")
     assert aot.load_or_build() == (None, "the build failed: no C compiler")
     assert calls == [aot.module_name()]
+
+
+def test_a_build_cut_short_is_tried_again(tmp_path, monkeypatch):
+    """Found in review: a build that timed out or was killed (a busy machine) is not a failure for good."""
+    calls = []
+
+    def times_out(directory, name):
+        calls.append(name)
+        return "the build did not finish: timed out", False
+
+    monkeypatch.setattr(aot, "cache_dir", lambda: tmp_path)
+    monkeypatch.setattr(aot, "_build_in_child", times_out)
+    aot.load_or_build()
+    aot.load_or_build()
+    assert len(calls) == 2 and not list(tmp_path.glob("*.failed"))
+
+
+def test_no_home_directory_falls_back_to_numba(monkeypatch):
+    """Found in review: a read-only package without a home directory (Path.home() raises) must not crash imports."""
+    def no_home():
+        raise RuntimeError("Could not determine home directory.")
+
+    monkeypatch.setattr(aot, "cache_dir", no_home)
+    module, reason = aot.load_or_build()
+    assert module is None and "home directory" in reason
