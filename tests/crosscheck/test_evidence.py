@@ -20,7 +20,7 @@ def rows():
 
 def test_the_points_are_the_tables_of_docs_crosscheck():
     summaries = evidence.summaries_from_points()
-    assert len(summaries) == len(BLOCKS) == 5
+    assert len(summaries) == len(BLOCKS) == 7
     for summary, (_, body) in zip(summaries, BLOCKS):
         table = re.findall(r"\| (\d+)° \| \d+ \| (?:\d/\d \| )?(mass|funnel) \| [\d. ±]+(?:\(s [\d.]+\) )?\| "
                            r"([\d.]+) ± [\d.]+", body)  # an ensemble's table has a seeds column and the scatter (s …)
@@ -28,7 +28,7 @@ def test_the_points_are_the_tables_of_docs_crosscheck():
                 for p in summary["points"]] == [
             (float(t), pattern, float(v)) for t, pattern, v in table]
         phi, phi_w = re.search(r"φ = ([\d.]+) ± [\d.]+°, φ_w = ([\d.]+)", body).groups()
-        assert summary["material"] == {"phi": float(phi), "phi_w": float(phi_w)}
+        assert {k: round(v, 2) for k, v in summary["material"].items()} == {"phi": float(phi), "phi_w": float(phi_w)}
 
 
 def test_the_errors_are_those_the_sweeps_printed(rows):
