@@ -113,7 +113,7 @@ def discharge_command(geometry, phi, phi_w, half_angle, outlet, density, particl
 @opt.output("", "the evidence CSV to write (hopper/data/discharge_evidence.csv to replace the package's); none: "
                 "print only")
 @click.option("--markdown", is_flag=True, help="print the per-model table of errors without and with the size term")
-@click.option("--points-out", default="", metavar="CSV",
+@click.option("--points-out", type=click.Path(dir_okay=False), default="", metavar="CSV",
               help="also write the sweeps' DEM points in the form the package holds them "
                    "(hopper/data/crosscheck_dem_points.csv to replace the package's)")
 @opt.JSON
