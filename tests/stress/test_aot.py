@@ -28,15 +28,21 @@ def test_the_module_lives_under_numba_cache_dir_when_it_is_set_else_in_the_tree(
     assert aot.cache_dir() == PACKAGE / "stress" / "__pycache__"  # a source tree is writable
 
 
-def test_a_failed_build_is_reported_and_not_tried_again_for_the_same_sources(tmp_path, monkeypatch):
+def _builds(tmp_path, monkeypatch, reason: str, for_good: bool) -> list:
+    """Builds in `tmp_path` that always end with `reason` (for good or not); returns the calls made."""
     calls = []
 
-    def fails(directory, name):
+    def build(directory, name):
         calls.append(name)
-        return "the build failed: no C compiler", True
+        return reason, for_good
 
     monkeypatch.setattr(aot, "cache_dir", lambda: tmp_path)
-    monkeypatch.setattr(aot, "_build_in_child", fails)
+    monkeypatch.setattr(aot, "_build_in_child", build)
+    return calls
+
+
+def test_a_failed_build_is_reported_and_not_tried_again_for_the_same_sources(tmp_path, monkeypatch):
+    calls = _builds(tmp_path, monkeypatch, "the build failed: no C compiler", True)
     assert aot.load_or_build() == (None, "the build failed: no C compiler")
     assert aot.load_or_build() == (None, "the build failed: no C compiler")
     assert calls == [aot.module_name()]
@@ -44,14 +50,7 @@ def test_a_failed_build_is_reported_and_not_tried_again_for_the_same_sources(tmp
 
 def test_a_build_cut_short_is_tried_again(tmp_path, monkeypatch):
     """Found in review: a build that timed out or was killed (a busy machine) is not a failure for good."""
-    calls = []
-
-    def times_out(directory, name):
-        calls.append(name)
-        return "the build did not finish: timed out", False
-
-    monkeypatch.setattr(aot, "cache_dir", lambda: tmp_path)
-    monkeypatch.setattr(aot, "_build_in_child", times_out)
+    calls = _builds(tmp_path, monkeypatch, "the build did not finish: timed out", False)
     aot.load_or_build()
     aot.load_or_build()
     assert len(calls) == 2 and not list(tmp_path.glob("*.failed"))
