@@ -35,4 +35,8 @@ def test_wall_loads_and_the_default_design_import_no_scipy(command):
     run = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env={"PATH": "/usr/bin:/bin", "PYTHONPATH": str(ROOT)},
                          capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stderr
-    assert run.stdout.strip() == "[]"
+    from hopper.stress import kernels
+
+    # numba is loaded only where the radial kernels could not be compiled ahead of time (no C compiler)
+    allowed = [] if kernels.BACKEND == kernels.AHEAD_OF_TIME else ["numba"]
+    assert run.stdout.strip() in {str([]), str(allowed)}, (run.stdout, kernels.REASON)
