@@ -8,7 +8,13 @@ from pathlib import Path
 import pytest
 from hypothesis import settings
 
-import hopper
+# The suite runs on numba's dispatchers; only tests/stress/test_kernels.py, test_aot.py and the start-up checks, which
+# clear this in the commands they start, use the radial kernels compiled ahead of time. So no test's command waits on
+# that module's first build (8-20 s, one process at a time) on a fresh machine, where it made the Ctrl-C tests' signals
+# land during the build.
+os.environ.setdefault("HOPPER_KERNELS", "numba")
+
+import hopper  # noqa: E402
 from hopper import __version__, kernel_sources
 from hopper.dem.lammps import available as lammps_available
 from hopper.units import UNITS, allowed

@@ -99,8 +99,11 @@ def test_a_single_answer_loads_neither_numba_nor_scipy_nor_matplotlib(compiled):
 
 
 def test_the_compiled_kernels_return_the_dispatchers_bits_on_random_shots():
-    if kernels.BACKEND != kernels.AHEAD_OF_TIME:
-        pytest.skip(f"no module compiled ahead of time here: {kernels.REASON}")
+    from hopper.stress import aot
+
+    compiled, reason = aot.load_or_build()  # the suite itself runs on the dispatchers (tests/conftest.py)
+    if compiled is None:
+        pytest.skip(f"no module compiled ahead of time here: {reason}")
     rng = random.Random(7)
     for _ in range(200):
         S = math.sin(math.radians(rng.uniform(20.0, 60.0)))
@@ -109,8 +112,8 @@ def test_the_compiled_kernels_return_the_dispatchers_bits_on_random_shots():
         s0, psi0 = rng.uniform(0.2, 2.0), 0.5 * math.pi + rng.uniform(0.0, 0.3) * 1e-7
         rtol = 10.0 ** rng.uniform(-12, -4)
         args = (1e-7 * theta1, theta1, s0, psi0, S, m, rtol, 1e-6 * rtol)
-        assert kernels.integrate(*args) == dop853.integrate(*args)
+        assert compiled.integrate(*args) == dop853.integrate(*args)
         with_velocity = args[:4] + (0.0,) + args[4:]
-        assert kernels.integrate_with_velocity(*with_velocity) == dop853.integrate_with_velocity(*with_velocity)
+        assert compiled.integrate_with_velocity(*with_velocity) == dop853.integrate_with_velocity(*with_velocity)
         down = args[:1] + (1.5,) + args[2:6] + (0.5 * math.pi + rng.uniform(0.05, 0.5),) + args[6:]
-        assert kernels.descent(*down) == descent(*down)
+        assert compiled.descent(*down) == descent(*down)
