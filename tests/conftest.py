@@ -8,11 +8,13 @@ from pathlib import Path
 import pytest
 from hypothesis import settings
 
-# The suite runs on numba's dispatchers; only tests/stress/test_kernels.py, test_aot.py and the start-up checks, which
-# clear this in the commands they start, use the radial kernels compiled ahead of time. So no test's command waits on
-# that module's first build (8-20 s, one process at a time) on a fresh machine, where it made the Ctrl-C tests' signals
-# land during the build.
-os.environ.setdefault("HOPPER_KERNELS", "numba")
+# Until the radial kernels compiled ahead of time are built here, the suite runs on numba's dispatchers: no test's
+# command then waits on that module's first build (8-20 s, one process at a time), which on a fresh machine made the
+# Ctrl-C tests' signals miss. tests/stress/test_kernels.py builds and checks the module itself.
+from hopper.stress import aot  # noqa: E402  (imports neither numba nor the module)
+
+if not aot.is_built():
+    os.environ.setdefault("HOPPER_KERNELS", "numba")
 
 import hopper  # noqa: E402
 from hopper import __version__, kernel_sources

@@ -113,6 +113,14 @@ def _load(path: Path, name: str) -> ModuleType:
     return module
 
 
+def is_built() -> bool:
+    """True if the module for the present sources is built here (nothing is built or imported to find out)."""
+    try:
+        return _path(cache_dir(), module_name()).exists()
+    except (OSError, RuntimeError):
+        return False
+
+
 def load_or_build() -> tuple[ModuleType | None, str]:
     """(the compiled module for the present sources, ""), building it first if there is none; or (None, why not).
     A build that failed is not tried again for the same sources: its reason is kept beside it (NAME.failed)."""
