@@ -459,18 +459,21 @@ def solve_radial_field(phi: float, phi_w: float, half_angle: float, geometry: st
         method="shooting (" + ("numba DOP853" if integrator is None else getattr(integrator, "name", "custom"))
                + ") + Brent", rtol=p.rtol, shots=G.shots, rhs_evaluations=G.nfev,
         wall_residual=abs(residual), wall_friction_residual=friction_residual, second_solution=second,
-        message=_message(second, abs(residual)),
+        message=_message(second, abs(residual), friction_residual),
     )
     return RadialField(geometry=geometry, phi=float(phi), phi_w=float(phi_w), half_angle=float(half_angle),
                        axis_slope=a, s_axis=axis_stress(a, S, p.m), s_wall=s_w, wall_normal=wall_normal,
                        wall_shear=wall_shear, psi_max=math.degrees(psi_max), info=info)
 
 
-def _message(second: bool, residual: float) -> str:
+def _message(second: bool, residual: float, friction_residual: float) -> str:
+    """The solver's verdict: 'converged', 'ill-conditioned' where the wall condition ψ(θ_w) = ψ_w (rad) or the wall
+    friction |σ_rθ|/σ_θθ = tan φ_w it stands for is met only to more than 1e-9 (near φ_w → φ a residual in ψ grows
+    by d tan/dψ into the friction), and the second solution where there is one."""
     text = "converged"
-    if residual > _WELL_CONDITIONED:
-        text += (f"; ill-conditioned: the wall condition is met only to {residual:.1e} rad (the field passes close "
-                 "to the stress characteristic)")
+    if residual > _WELL_CONDITIONED or friction_residual > _WELL_CONDITIONED:
+        text += (f"; ill-conditioned: the wall condition is met only to {residual:.1e} rad and the wall friction to "
+                 f"{friction_residual:.1e} in tan φ_w (the field passes close to the stress characteristic)")
     if second:
         text += ("; a second solution with a smaller axis stress exists near this mass-flow limit, the one "
                  "continuous with the small-angle solution is returned")

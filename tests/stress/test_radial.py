@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, example, given, settings, strategies as st
 
 from hopper import InvalidInput, NoRadialField, solve_radial_field
 from hopper.stress.equations import rhs_array, wall_beta
@@ -146,6 +146,7 @@ def test_bad_geometry():
 
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(phi=st.floats(15, 70), frac=st.floats(0, 0.95), theta=st.floats(0.5, 80), geometry=st.sampled_from(["cone", "wedge"]))
+@example(phi=68.0, frac=0.9375, theta=71.0, geometry="wedge")  # ψ met to 4.6e-10 rad, the friction only to 1.6e-9
 def test_property_converged_or_clear_answer(phi, frac, theta, geometry):
     phi_w = frac * phi
     try:
