@@ -11,7 +11,13 @@ import numpy as np
 from hopper.dem.walls import wall_distance
 from hopper.errors import InvalidInput
 
-MAX_TRIES_PER_PARTICLE = 200  # as LAMMPS `create_atoms ... maxtry 200` in hopper/dem/cone-hopper.lmp
+#: failed candidates in a row after which the pour stops. The candidates are drawn in the pour region's bounding box,
+#: and below a steep wall most of that box lies outside the hopper: in the slot hopper swept to 65°
+#: (examples/crosscheck-slot.toml, fill.solid_fraction 0.2) 200 misses in a row (LAMMPS's `create_atoms ... maxtry
+#: 200` of hopper/dem/cone-hopper.lmp) stopped the pour at 10737 of 10809 particles, 2000 placed them all. A fill that
+#: succeeds with fewer misses in a row is the same with this limit (the candidate stream and each particle's first
+#: accepted candidate do not depend on it).
+MAX_TRIES_PER_PARTICLE = 2000
 #: candidate positions drawn per batch (so that the fill's memory does not grow with the particle count)
 FILL_BATCH = 1 << 16
 

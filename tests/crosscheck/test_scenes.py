@@ -101,3 +101,20 @@ def test_another_seed_changes_the_fill_and_nothing_else():
     other = scenes.with_seed(cone, cone.seed + 1)
     assert other.seed == cone.seed + 1
     assert {**other.to_dict(), "scene": None} == {**cone.to_dict(), "scene": None}
+
+
+def test_a_steep_slot_hopper_is_poured_whole_and_easier_fills_are_unchanged(monkeypatch):
+    """The slot hopper swept to 65° (seed 1, the calibrated ν of docs/crosscheck.md) stopped its pour at 10737 of
+    10809 particles under LAMMPS's 200 misses in a row: most of the pour box lies outside the steep walls. It is poured
+    whole now, and a fill that succeeded before is bit-identical under the old limit (the limit only ends a pour)."""
+    from hopper.dem import fill
+
+    slot = load_scene(EXAMPLES / "crosscheck-slot.toml")
+    steep = scenes.with_seed(scenes.at_half_angle(slot, 65.0, 0.5197), 1)
+    assert len(steep.build(refresh=False).x) == steep.count
+    easy = scenes.at_half_angle(slot, 35.0, 0.5197)
+    now = easy.build(refresh=False).x.copy()
+    monkeypatch.setattr(fill, "MAX_TRIES_PER_PARTICLE", 200)
+    with pytest.raises(InvalidInput, match="only 10737 of 10809"):
+        steep.build(refresh=False)
+    assert np.array_equal(easy.build(refresh=False).x, now)
