@@ -2,23 +2,13 @@
 
 Angles are in degrees at every public edge (API and CLI); stresses are reported as coefficients of ρ_b g r unless a
 name says otherwise. The solvers are imported on first use (`hopper.solve_radial_field` loads the compiled radial-field kernels,
-hopper.stress.kernels), and so is `__version__` (importlib.metadata), so that importing the package, and
-`hopper --help`, stay fast.
+hopper.stress.kernels), so that importing the package, and `hopper --help`, stay fast; `__version__` is a constant
+(hopper._version).
 """
 from importlib import import_module
 
+from hopper._version import __version__
 from hopper.errors import HopperError, InvalidInput, NoMassFlowLimit, NoRadialField
-
-
-def _installed_version() -> str:
-    """The installed distribution's version, or "0+unknown" in a source tree that is not installed (read on first
-    access of `hopper.__version__`: importlib.metadata costs tens of milliseconds of start-up)."""
-    from importlib.metadata import PackageNotFoundError, version
-
-    try:
-        return version("hopper")
-    except PackageNotFoundError:
-        return "0+unknown"
 
 
 #: public name → the module that defines it (imported on first access, PEP 562)
@@ -35,9 +25,6 @@ __all__ = ["HopperError", "InvalidInput", "NoMassFlowLimit", "NoRadialField", "_
 
 
 def __getattr__(name: str):
-    if name == "__version__":
-        globals()[name] = value = _installed_version()
-        return value
     if name in _LAZY:
         value = getattr(import_module(_LAZY[name]), name)
         globals()[name] = value
