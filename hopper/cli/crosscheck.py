@@ -8,6 +8,7 @@ import click
 
 from hopper.cli import options
 from hopper.cli.app import bench, emit, interrupted, main
+from hopper.crosscheck.engines import ENGINES, LAMMPS_ABOVE, choose
 from hopper.flow.correlations import BEVERLOO_K_SPHERES
 
 
@@ -189,6 +190,13 @@ def _table(head: list[str], body: list[list[str]], markdown: bool) -> list[str]:
 @click.option("--scheduler", default=None, metavar="ADDRESS",
               help="run the DEM points on the Dask cluster at ADDRESS (e.g. tcp://host:8786; needs hopper[dask] "
                    "and a file system the workers share with DIR) instead of local processes")
+@click.option("--engine", type=click.Choice(ENGINES), default="hopper", show_default=True,
+              help="the DEM engine of each point: the in-house engine, LAMMPS (the extra hopper[lammps]) on --np "
+                   "ranks, or auto: LAMMPS for points of more than --lammps-above particles when --np > 1")
+@click.option("--np", "ranks", type=click.IntRange(min=1), default=1, show_default=True,
+              help="MPI ranks of a LAMMPS point (each of the --jobs points at a time takes this many cores) [-]")
+@click.option("--lammps-above", "lammps_above", type=click.IntRange(min=0), default=LAMMPS_ABOVE, show_default=True,
+              help="with --engine auto: points of more particles than this run in LAMMPS [-]")
 @click.option("--output", "-o", "output", default="crosscheck", show_default=True, metavar="DIR",
               help="directory for points.csv, summary.json, the charts and each point (a rerun resumes there)")
 @click.option("--calibration", "calibration_file", type=click.Path(dir_okay=False), default=None,
@@ -196,8 +204,8 @@ def _table(head: list[str], body: list[list[str]], markdown: bool) -> list[str]:
 @click.option("--markdown", is_flag=True, help="print the points as the docs' table")
 @options.JSON
 def crosscheck(scene_file: str, half_angles: str, outlets: str | None, jobs: int | None, quick: bool,
-               seeds: int | None, scheduler: str | None, output: str, calibration_file: str | None, markdown: bool,
-               as_json: bool) -> None:
+               seeds: int | None, scheduler: str | None, engine: str, ranks: int, lammps_above: int, output: str,
+               calibration_file: str | None, markdown: bool, as_json: bool) -> None:
     """Theory meets DEM: calibrate the material of SCENE_FILE (φ, φ_w), run the DEM at each half-angle (the same
     outlet and fill height) and compare the flow pattern and the discharge with the radial stress field.
 
@@ -210,11 +218,12 @@ def crosscheck(scene_file: str, half_angles: str, outlets: str | None, jobs: int
 
     angles = parse_list("--half-angles", half_angles)
     ratios = None if outlets is None else parse_list("--outlets", outlets)
-    if jobs is None:
-        jobs = os.cpu_count() or 1
     shown = progress.SweepProgress(as_json)
+    engines = choose(engine, ranks, lammps_above, shown.say)
+    if jobs is None:  # a LAMMPS point takes --np cores
+        jobs = max(1, (os.cpu_count() or 1) // engines.ranks)
     common = dict(jobs=jobs, quick=quick, calibration_file=calibration_file, progress=shown.say,
-                  calibrator=shown.calibrate, on_point=shown.point, seeds=seeds, scheduler=scheduler)
+                  calibrator=shown.calibrate, on_point=shown.point, seeds=seeds, scheduler=scheduler, engines=engines)
     try:
         summary = (run_sweep(scene_file, angles, output, **common) if ratios is None
                    else run_outlet_sweep(scene_file, angles, ratios, output, **common))

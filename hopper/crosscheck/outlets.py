@@ -28,6 +28,7 @@ import numpy as np
 from hopper import files
 from hopper.provenance import machine
 from hopper.crosscheck import ensemble, index, points, scenes, sweep
+from hopper.crosscheck.engines import EngineChoice
 from hopper.errors import HopperError, InvalidInput
 from hopper.flow import MODELS
 
@@ -148,9 +149,9 @@ def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Seq
                      jobs: int = 1, quick: bool = False, calibration_file: str | None = None,
                      progress: Callable[[str], None] | None = None, calibrator: Callable | None = None,
                      on_point: Callable[[int, int], None] | None = None, seeds: int | None = None,
-                     scheduler=None) -> dict:
-    """The sweep over outlet sizes (module docstring) with hopper.crosscheck.sweep's directory, resume, seeds and
-    executors; returns the summary (also summary.json, and points.csv with a row per half-angle and outlet)."""
+                     scheduler=None, engines: EngineChoice | None = None) -> dict:
+    """The sweep over outlet sizes (module docstring) with hopper.crosscheck.sweep's directory, resume, seeds,
+    executors and engines (hopper.crosscheck.engines: the large outlets may run in LAMMPS); returns the summary (also summary.json, and points.csv with a row per half-angle and outlet)."""
     say = progress or (lambda msg: None)
     half_angles = sweep.check_half_angles(half_angles)
     outlets = check_outlets(outlets)
@@ -164,11 +165,12 @@ def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Seq
     swept = {sweep.Run(t, s, r): scenes.with_seed(at[(t, r)], s)
              for t in half_angles for r in outlets for s in setup.seeds}
     start = time.perf_counter()
-    records, _ = sweep.run_all(output, swept, setup.threshold, jobs, scheduler, say, on_point)
+    engines = engines or EngineChoice()
+    records, _ = sweep.run_all(output, swept, setup.threshold, jobs, scheduler, say, on_point, engines)
     pts = [{**ensemble.point([records[sweep.Run(t, s, r)] for s in setup.seeds], setup.threshold), "outlet_ratio": r}
            for t in half_angles for r in outlets]
     geometry = base.geometry
-    summary = {"model": "crosscheck outlets", "scene": base.name, "geometry": geometry, "engine": "hopper",
+    summary = {"model": "crosscheck outlets", "scene": base.name, "geometry": geometry, "engine": engines.describe(),
                "quick": quick, "seeds": setup.seeds, "outlets": outlets,
                "material": {k: cal[k] for k in ("phi", "phi_error", "phi_w", "phi_w_error", "bulk_density",
                                                 "solid_fraction")},

@@ -66,14 +66,23 @@ def _ctrl_c_while_running() -> Iterator[None]:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def run_point(scene_data: dict, checkpoint: str) -> dict:
+def run_point(scene_data: dict, checkpoint: str, engine: str = "hopper", ranks: int = 1) -> dict:
     """Run one swept scene to the end, resuming from `checkpoint` if it exists and saving it as it goes; returns
-    the DEM result (DemResult.to_dict), its velocity fields as CSV (None without fields) and a note (why a checkpoint
-    that does not belong to this scene was not used). Runs in a worker."""
+    the DEM result (DemResult.to_dict), its velocity fields as CSV (None without fields), a note (why a checkpoint
+    that does not belong to this scene was not used) and the engine. With engine "lammps" the scene runs in LAMMPS
+    on `ranks` MPI ranks from its fill (no checkpoint; the deck is written beside the checkpoint, NAME.lmp;
+    hopper.crosscheck.engines). Runs in a worker."""
     from hopper.dem.measure import fields_csv
     from hopper.dem.simulate import Simulation
 
     scene = scene_from_dict(scene_data)
+    if engine == "lammps":
+        from hopper.dem.lammps_engine import run_scene
+
+        with _ctrl_c_while_running():
+            dem, fields = run_scene(scene, checkpoint.removesuffix(".checkpoint.npz") + ".lmp", ranks)
+        return {"dem": dem, "fields_csv": None if fields is None else fields_csv(fields), "note": "",
+                "engine": f"LAMMPS engine on {ranks} MPI rank{'s' if ranks > 1 else ''}"}
     note = ""
     sim = None
     with _ctrl_c_while_running():
@@ -86,7 +95,7 @@ def run_point(scene_data: dict, checkpoint: str) -> dict:
         sim = sim or Simulation(scene)
         result = sim.run(checkpoint=checkpoint, checkpoint_every_s=CHECKPOINT_EVERY)
     return {"dem": result.to_dict(), "fields_csv": None if result.fields is None else fields_csv(result.fields),
-            "note": note}
+            "note": note, "engine": HOPPER_ENGINE}
 
 
 def velocity_profile(scene: Scene, fields: dict | None) -> dict | None:
@@ -101,9 +110,13 @@ def velocity_profile(scene: Scene, fields: dict | None) -> dict | None:
     return None if profile is None else profile.to_dict()
 
 
-def source(scene_name: str) -> str:
+#: the in-house engine, as a point's source names it
+HOPPER_ENGINE = "hopper engine"
+
+
+def source(scene_name: str, engine: str = HOPPER_ENGINE) -> str:
     """What a point is: DEM, of which scene, by which engine and version (the `source` column)."""
-    return f"DEM (not measured): {scene_name}, hopper engine, hopper {__version__}"
+    return f"DEM (not measured): {scene_name}, {engine}, hopper {__version__}"
 
 
 #: why a DEM point whose discharge did not run through the steady window has no flow pattern (its status)
@@ -122,7 +135,7 @@ def _pattern(dem: dict, threshold: float) -> tuple[str | None, float | None, flo
             None if mfi is not None else dem["flow_pattern_reason"])
 
 
-def record(scene: Scene, dem: dict, threshold: float) -> dict:
+def record(scene: Scene, dem: dict, threshold: float, engine: str = HOPPER_ENGINE) -> dict:
     """The sweep's view of one DEM result (module docstring): half-angle, particles, the dimensionless discharge
     with its error, the mass-flow index with its error and the flow pattern, and why a quantity is missing (the
     sweep adds the velocity profile from the fields it wrote, `velocity_profile`)."""
@@ -147,7 +160,7 @@ def record(scene: Scene, dem: dict, threshold: float) -> dict:
             "flow_pattern_reason": pattern_reason,
             "mass_flow_rate": rate, "mass_flow_rate_error": rate_error, "bulk_solid_fraction": nu,
             "status": dem["status"], "reason": reason, "wall_time": dem["wall_time"], "steps": dem["steps"],
-            "run_end": dem["run_end"], "source": source(scene.name)}
+            "run_end": dem["run_end"], "source": source(scene.name, engine)}
 
 
 #: a record's numbers that may be missing (None), those that may not, and its texts (record, failed_record)

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from hopper import __version__, files, validation
 from hopper.provenance import machine
 from hopper.crosscheck import ensemble, executor, index, points, scenes, theory
+from hopper.crosscheck.engines import EngineChoice
 from hopper.dem.scene import Scene, scene_from_dict
 from hopper.errors import HopperError, InvalidInput, NonFiniteResult
 from hopper.flow.correlations import BEVERLOO_K_SPHERES
@@ -219,10 +220,17 @@ def prepare(scene_file: str, output: str, quick: bool, calibration_file: str | N
 
 
 def run_all(output: str, swept: dict[Run, Scene], threshold: float, jobs: int, scheduler,
-            say: Callable[[str], None], on_point: Callable[[int, int], None] | None) -> tuple[dict, dict]:
+            say: Callable[[str], None], on_point: Callable[[int, int], None] | None,
+            engines: EngineChoice | None = None) -> tuple[dict, dict]:
     """Run every scene of `swept` not finished before (a damaged or another scene's point file is run again), on
-    `jobs` local processes or the Dask cluster at `scheduler`, saving each as it finishes; returns the records (each
-    with its seed and velocity profile) and the fields, both by run."""
+    `jobs` local processes or the Dask cluster at `scheduler`, each in the engine `engines` picks for its size
+    (hopper.crosscheck.engines; the in-house engine by default), saving each as it finishes; returns the records
+    (each with its seed and velocity profile) and the fields, both by run."""
+    engines = engines or EngineChoice()
+
+    def task(run: Run) -> tuple:
+        return (swept[run].to_dict(), _checkpoint(output, run), *engines.for_scene(swept[run].count))
+
     records: dict[Run, dict] = {}
     for run, scene in swept.items():
         saved = _saved_record(_point_file(output, run), scene, say)
@@ -245,7 +253,7 @@ def run_all(output: str, swept: dict[Run, Scene], threshold: float, jobs: int, s
 
     def finished(run: Run, out: dict) -> None:
         scene = swept[run]
-        rec = {**points.record(scene, out["dem"], threshold), "seed": run.seed}
+        rec = {**points.record(scene, out["dem"], threshold, out["engine"]), "seed": run.seed}
         if out["fields_csv"] is not None:
             files.write_text(_fields_file(output, run), out["fields_csv"], "fields")
         write_json(_point_file(output, run), {"scene": scene.to_dict(), "record": rec, "dem": out["dem"]}, "point")
@@ -260,15 +268,14 @@ def run_all(output: str, swept: dict[Run, Scene], threshold: float, jobs: int, s
     if scheduler is None and (jobs == 1 or len(pending) <= 1):
         for run in pending:
             try:
-                out = points.run_point(swept[run].to_dict(), _checkpoint(output, run))
+                out = points.run_point(*task(run))
             except HopperError as exc:
                 failed(run, exc)
                 continue
             finished(run, out)
     elif pending:
         with executor.pool_for(jobs, len(pending), scheduler) as pool:
-            futures = {pool.submit(points.run_point, swept[run].to_dict(), _checkpoint(output, run)): run
-                       for run in pending}
+            futures = {pool.submit(points.run_point, *task(run)): run for run in pending}
             for future in cf.as_completed(futures):
                 try:
                     out = future.result()
@@ -286,10 +293,11 @@ def run_sweep(scene_file: str, half_angles: Sequence[float], output: str, jobs: 
               calibration_file: str | None = None, progress: Callable[[str], None] | None = None,
               charts: bool = True, calibrator: Callable | None = None,
               on_point: Callable[[int, int], None] | None = None, seeds: int | None = None,
-              scheduler=None) -> dict:
+              scheduler=None, engines: EngineChoice | None = None) -> dict:
     """The sweep over half-angles (module docstring); returns the summary. Every half-angle is run from `seeds` fill
     seeds (DEFAULT_SEEDS; hopper.crosscheck.ensemble); `scheduler`: the address of a Dask cluster to run the points
-    on (hopper.crosscheck.executor), else `jobs` local processes. progress(message) tells what happens;
+    on (hopper.crosscheck.executor), else `jobs` local processes; `engines`: which DEM engine runs each point
+    (hopper.crosscheck.engines; the in-house engine by default). progress(message) tells what happens;
     calibrator(scene, protocol) replaces hopper.dem.calibrate.calibrate (a progress bar around it); on_point(done,
     total) is called once the finished runs are known and after each run."""
     say = progress or (lambda msg: None)
@@ -299,11 +307,11 @@ def run_sweep(scene_file: str, half_angles: Sequence[float], output: str, jobs: 
     swept = {Run(t, s): scenes.with_seed(scenes.at_half_angle(base, t, calibration["solid_fraction"]), s)
              for t in half_angles for s in setup.seeds}
     start = time.perf_counter()
-    records, fields = run_all(output, swept, setup.threshold, jobs, scheduler, say, on_point)
+    records, fields = run_all(output, swept, setup.threshold, jobs, scheduler, say, on_point, engines)
     ensemble_points = [ensemble.point([records[Run(t, s)] for s in setup.seeds], setup.threshold)
                        for t in half_angles]
     summary = summarise(base, calibration, ensemble_points, setup.threshold, quick)
-    summary.update(wall_time=time.perf_counter() - start, **machine())
+    summary.update(engine=(engines or EngineChoice()).describe(), wall_time=time.perf_counter() - start, **machine())
     check_finite(summary)  # before points.csv and summary.json are written from it
     files.write_text(os.path.join(output, "points.csv"), points.points_csv(summary["points"]), "points.csv")
     write_json(os.path.join(output, "summary.json"), summary, "summary.json")
@@ -435,7 +443,7 @@ def summarise(base: Scene, calibration: dict, records: list[dict], threshold: fl
             else f"no {key.replace('_', ' ')}: {limit[f'{key}_reason']}")
     return {
         "model": "crosscheck", "scene": base.name, "geometry": geometry,
-        "engine": "hopper", "quick": quick,
+        "quick": quick,
         "material": {"phi": phi, "phi_error": phi_e, "phi_w": phi_w, "phi_w_error": phi_w_e,
                      "bulk_density": calibration["bulk_density"], "solid_fraction": calibration["solid_fraction"],
                      "calibration_message": calibration.get("message", "")},

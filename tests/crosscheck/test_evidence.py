@@ -18,15 +18,25 @@ def rows():
     return evidence.regenerate()
 
 
+def _tables(body: str, outlets: bool) -> list[list[tuple]]:
+    """The (half-angle, flow pattern, V/√(g D)) rows of one measured block as the docs print them: one table for a
+    sweep over half-angles, one per outlet size (in increasing D/d) for a sweep over outlets."""
+    ratio = r"([\d.]+) \| " if outlets else ""  # a sweep over outlets has a D/d column after the half-angle
+    rows = re.findall(r"\| (\d+)° \| " + ratio + r"\d+ \| (?:\d/\d \| )?(mass|funnel) \| [\d. ±]+(?:\(s [\d.]+\) )?"
+                      r"\| ([\d.]+) ± [\d.]+", body)  # an ensemble's table has a seeds column and the scatter (s …)
+    if not outlets:
+        return [[(float(t), pattern, float(v)) for t, pattern, v in rows]]
+    return [[(float(t), pattern, float(v)) for t, r, pattern, v in rows if float(r) == size]
+            for size in sorted({float(r) for _, r, _, _ in rows})]
+
+
 def test_the_points_are_the_tables_of_docs_crosscheck():
     summaries = evidence.summaries_from_points()
-    assert len(summaries) == len(BLOCKS) == 7
-    for summary, (_, body) in zip(summaries, BLOCKS):
-        table = re.findall(r"\| (\d+)° \| \d+ \| (?:\d/\d \| )?(mass|funnel) \| [\d. ±]+(?:\(s [\d.]+\) )?\| "
-                           r"([\d.]+) ± [\d.]+", body)  # an ensemble's table has a seeds column and the scatter (s …)
+    tables = [(table, body) for command, body in BLOCKS for table in _tables(body, "--outlets" in command)]
+    assert len(summaries) == len(tables) and len(BLOCKS) >= 7
+    for summary, (table, body) in zip(summaries, tables):
         assert [(p["half_angle"], p["flow_pattern"], round(p["dimensionless_discharge"], 3))  # as the tables print it
-                for p in summary["points"]] == [
-            (float(t), pattern, float(v)) for t, pattern, v in table]
+                for p in summary["points"]] == table
         phi, phi_w = re.search(r"φ = ([\d.]+) ± [\d.]+°, φ_w = ([\d.]+)", body).groups()
         assert {k: round(v, 2) for k, v in summary["material"].items()} == {"phi": float(phi), "phi_w": float(phi_w)}
 
@@ -35,7 +45,10 @@ def test_the_errors_are_those_the_sweeps_printed(rows):
     """Independent of this module: each sweep printed its models' RMS error, the older ones without the size term, the
     newer ones with it ("with the size term"), at the calibration's full precision; recomputed from the printed points
     and calibration they agree to 0.15 %."""
-    for (command, body), summary in zip(BLOCKS, evidence.summaries_from_points()):
+    expanded = [(command, body) for command, body in BLOCKS for _ in _tables(body, "--outlets" in command)]
+    for (command, body), summary in zip(expanded, evidence.summaries_from_points()):
+        if "--outlets" in command:  # it prints each model's error across D/d per half-angle, not per sweep
+            continue
         printed = re.findall(r"\* (\w+) RMS ([\d.]+) %.*?mass flow(, with the size term)?", body)
         assert len(printed) >= 3
         for model, value, sized in printed:

@@ -272,11 +272,11 @@ def _rerun_saved(monkeypatch, copy) -> list:
     """run_point replaced by the saved DEM result of the same point (no DEM run); returns the calls."""
     calls = []
 
-    def run_point(scene_data, checkpoint):
+    def run_point(scene_data, checkpoint, engine="hopper", ranks=1):
         key = pathlib.Path(checkpoint).name.replace(".checkpoint.npz", "")
         calls.append(key)
         saved = json.loads((copy / "saved" / f"{key}.json").read_text())
-        return {"dem": saved["dem"], "fields_csv": None, "note": ""}
+        return {"dem": saved["dem"], "fields_csv": None, "note": "", "engine": sweep.points.HOPPER_ENGINE}
     monkeypatch.setattr(sweep.points, "run_point", run_point)
     return calls
 
