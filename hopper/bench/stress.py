@@ -16,7 +16,8 @@ import numpy as np
 from hopper.bench import machine, measured_on, median_time
 from hopper.errors import HopperError, SolverFailure
 from hopper.stress.limits import critical_half_angle, existence_limit
-from hopper.stress.radial import make_problem, solve_radial_field
+from hopper.stress.radial import solve_radial_field
+from hopper.stress.shooting import make_problem
 from hopper.stress.reference import scipy_integrate, solve_bvp_field
 
 #: (phi, phi_w, half_angle, geometry): glass beads default, a typical cone, near the limit, a narrow cone, wedges

@@ -2,7 +2,7 @@
 
 Cone (Jenike 1964, Bull. 123; docs/reference.md §3.1 [R] that this is his criterion): the mass-flow limit is
 the largest half-angle θ_c for which the radial stress field exists. With the wall residual
-G(x; θ_w) = ψ(θ_w; x) − ψ_w of `hopper.stress.radial`, a field exists iff max_x G(x; θ_w) ≥ 0, so
+G(x; θ_w) = ψ(θ_w; x) − ψ_w of `hopper.stress.shooting`, a field exists iff max_x G(x; θ_w) ≥ 0, so
 
     θ_c solves  H(θ_w) = max_x G(x; θ_w) = 0,
 
@@ -27,7 +27,7 @@ from hopper.defaults import GEOMETRY_M
 from hopper.errors import NoMassFlowLimit, NoRadialField, SolverFailure
 from hopper.stress import brent, kernels, outcomes
 from hopper.stress.equations import VELOCITY_POLE_DEG, wall_beta
-from hopper.stress.radial import _PLATEAU_X, Problem, _Shooter, explore, find_root, make_problem, solve_radial_field
+from hopper.stress.shooting import PLATEAU_X, Problem, Shooter, explore, find_root, make_problem
 from hopper.validation import friction_pair
 
 #: the mass-flow limit is located to this accuracy in θ_w (rad, the width of the final bisection bracket)
@@ -98,7 +98,7 @@ def max_wall_residual(problem: Problem, integrate=kernels.integrate) -> float:
     Next to the edge x* a sign change counts only if the solver converges there, exactly as in
     `solve_radial_field`; where it does not, the value is the largest reliable residual, G at the bracket's lower
     end (< 0). `integrate` integrates the shots (hopper.stress.kernels.integrate, or a _Budget's)."""
-    G = _Shooter(problem, integrate)
+    G = Shooter(problem, integrate)
     found = explore(G, problem)
     if found.bracket is None or not found.near_edge:
         return found.sup
@@ -198,8 +198,8 @@ def descent_limit(phi: float, phi_w: float, theta_ref: float, rtol: float) -> fl
 
     try:
         samples = _bracket_descent(theta_down)
-        if samples[-1][0] < math.log(_PLATEAU_X):
-            theta_down(math.log(_PLATEAU_X))  # the s(0) → 0 end of the family must come down cleanly too
+        if samples[-1][0] < math.log(PLATEAU_X):
+            theta_down(math.log(PLATEAU_X))  # the s(0) → 0 end of the family must come down cleanly too
         i = max(range(len(samples)), key=lambda k: samples[k][1])
         if i == len(samples) - 1:  # rising up to the plateau: the limit is the s(0) → 0 one
             return samples[i][1]
@@ -223,8 +223,8 @@ def _bracket_descent(theta_down) -> list[tuple[float, float]]:
             if u < math.log(_DESCENT_X_LOW):
                 raise _Unvouched
             samples.insert(0, (u, theta_down(u)))
-        elif i == len(samples) - 1 and samples[-1][0] < math.log(_PLATEAU_X):
-            u = min(samples[-1][0] + step, math.log(_PLATEAU_X))
+        elif i == len(samples) - 1 and samples[-1][0] < math.log(PLATEAU_X):
+            u = min(samples[-1][0] + step, math.log(PLATEAU_X))
             samples.append((u, theta_down(u)))
         else:
             return samples
@@ -301,7 +301,7 @@ def velocity_limit(phi: float, phi_w: float, geometry: str = "cone", tol: float 
 
     def vanishes(theta_w: float) -> bool:
         try:
-            return solve_radial_field(phi, phi_w, theta_w, geometry, rtol=1e-9).psi_max >= VELOCITY_POLE_DEG
+            return field_psi_max(phi, phi_w, theta_w, geometry, rtol=1e-9) >= VELOCITY_POLE_DEG
         except NoRadialField as exc:
             raise SolverFailure(f"the velocity limit could not be located: no converged radial field at "
                                 f"{theta_w:.3f}°, inside the existence limit ({exc})") from None
@@ -315,6 +315,30 @@ def velocity_limit(phi: float, phi_w: float, geometry: str = "cone", tol: float 
         mid = 0.5 * (lo + hi)
         lo, hi = (lo, mid) if vanishes(mid) else (mid, hi)
     return 0.5 * (lo + hi)
+
+
+def field_psi_max(phi: float, phi_w: float, half_angle: float, geometry: str, rtol: float) -> float:
+    """The largest ψ (deg) across the converged radial field at `half_angle` (deg), the RadialField.psi_max of
+    hopper.stress.radial.solve_radial_field, from the converged shot alone; NoRadialField where there is no field."""
+    p = make_problem(phi, phi_w, half_angle, geometry, rtol)
+    root, _ = find_root(Shooter(p), p)
+    if root is None:
+        raise NoRadialField(no_field_reason(phi, phi_w, half_angle, geometry))
+    return math.degrees(root.state[-1])
+
+
+def no_field_reason(phi: float, phi_w: float, half_angle: float, geometry: str) -> str:
+    """The sentence NoRadialField carries (deg in): the mass-flow limit the half-angle exceeds, when there is one."""
+    where = f"(φ = {phi:g}°, φ_w = {phi_w:g}°, {geometry})"
+    try:
+        limit = existence_limit(phi, phi_w, geometry)
+    except NoRadialField as exc:
+        return str(exc)
+    except SolverFailure:  # the limit could not be located (MAX_LIMIT_EVALUATIONS): say no more than is known
+        limit = None
+    if limit is not None and half_angle > limit:
+        return f"no radial stress field: half-angle {half_angle:g}° exceeds the mass-flow limit {limit:.2f}° {where}"
+    return f"no radial stress field found for half-angle {half_angle:g}° {where}"
 
 
 def plane_flow_limit(phi: float, phi_w: float) -> float:

@@ -14,7 +14,7 @@ from scipy.integrate import solve_bvp, solve_ivp
 from hopper.errors import SolverFailure
 from hopper.stress import dop853
 from hopper.stress.equations import rhs_array
-from hopper.stress.radial import Problem
+from hopper.stress.shooting import Problem
 
 
 def scipy_integrate(method: str):

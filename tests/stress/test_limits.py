@@ -7,8 +7,8 @@ from hypothesis import given, settings, strategies as st
 from hopper.errors import SolverFailure
 from hopper import (NoMassFlowLimit, NoRadialField, arnold_mclean_half_angle, critical_half_angle, existence_limit,
                     solve_radial_field, velocity_limit)
-from hopper.stress import descent, limits, radial
-from hopper.stress.radial import Problem, _Shooter
+from hopper.stress import descent, limits, shooting
+from hopper.stress.shooting import Problem, Shooter
 
 
 #: the largest gap limit − Arnold–McLean over φ_w = 0–0.9 φ, measured (README table) and rounded up: the gap shrinks
@@ -47,7 +47,7 @@ def test_arnold_mclean_is_the_zero_axis_stress_limit():
     """At θ_w = θ_AM the s(0) → 0 trajectory meets the wall condition exactly (found numerically, README)."""
     phi, phi_w = 50.0, 20.0
     am = math.radians(arnold_mclean_half_angle(phi, phi_w))
-    G = _Shooter(Problem(math.radians(phi), math.radians(phi_w), am, 1, 1e-11))
+    G = Shooter(Problem(math.radians(phi), math.radians(phi_w), am, 1, 1e-11))
     assert abs(G(1e6)) < 1e-5
 
 
@@ -124,7 +124,7 @@ def test_step_down_bracket_reports_the_residual_it_saw_and_counts_as_a_field(mon
     used to report sup = 0.0 there, which the limit search read as "no field": φ = 20°, φ_w = 16° was answered
     "no radial stress field at any half-angle" although the solver finds fields from 1° to 60°."""
     seen = []
-    explore = radial.explore
+    explore = shooting.explore
 
     def spy(G, p):
         found = explore(G, p)
@@ -146,8 +146,8 @@ def test_step_down_bracket_reports_the_residual_it_saw_and_counts_as_a_field(mon
 
 def test_max_wall_residual_is_a_residual_of_a_real_shot():
     p = Problem(math.radians(20.0), math.radians(16.0), math.radians(10.0), 0, 1e-10)
-    G = _Shooter(p)
-    found = radial.explore(G, p)
+    G = Shooter(p)
+    found = shooting.explore(G, p)
     assert found.bracket is not None and found.sup > 0.0
     assert found.sup == pytest.approx(G(found.bracket[1]), abs=1e-14)
     assert found.below == pytest.approx(G(found.bracket[0]), abs=1e-14) and found.below < 0.0
@@ -167,7 +167,7 @@ def test_velocity_limit_is_not_made_up_from_a_failed_solve(monkeypatch):
     def fail(*args, **kwargs):
         raise NoRadialField("forced failure")
 
-    monkeypatch.setattr(limits, "solve_radial_field", fail)
+    monkeypatch.setattr(limits, "field_psi_max", fail)
     with pytest.raises(SolverFailure, match="velocity limit could not be located"):
         velocity_limit(50.0, 20.0, "wedge")
 
@@ -251,10 +251,10 @@ def test_descent_angle_is_where_the_shot_meets_the_wall_condition():
                                                      1e-10, 1e-16)
     assert status == descent.DESCENDED and psi_max > p.psi_w
     a = x / theta_ref
-    G = _Shooter(Problem(phi, phi_w, theta_down, 1, 1e-10))
+    G = Shooter(Problem(phi, phi_w, theta_down, 1, 1e-10))
     assert abs(G(a * theta_down)) < 1e-8
     beyond = theta_down + math.radians(0.05)
-    assert _Shooter(Problem(phi, phi_w, beyond, 1, 1e-10))(a * beyond) < 0.0
+    assert Shooter(Problem(phi, phi_w, beyond, 1, 1e-10))(a * beyond) < 0.0
 
 
 def test_cone_limit_above_30_degrees_needs_no_bisection(monkeypatch):
@@ -280,7 +280,7 @@ def test_the_degenerate_approach_of_the_wall_to_the_material_is_stopped(monkeypa
     try:
         with pytest.raises(SolverFailure, match="1e-05° below φ"):
             limits.bisection_limit(30.0, 29.99999)
-        assert "no radial stress field" in radial._no_field_reason(30.0, 29.99999, 10.0, "cone")
+        assert "no radial stress field" in limits.no_field_reason(30.0, 29.99999, 10.0, "cone")
     finally:
         limits.existence_limit.cache_clear()
 

@@ -9,7 +9,7 @@ from hopper import InvalidInput, NoRadialField, solve_radial_field
 from hopper.stress.equations import rhs_array, wall_beta
 from hopper.stress.limits import critical_half_angle
 from hopper.stress.reference import scipy_integrate, solve_bvp_field
-from hopper.stress.radial import make_problem
+from hopper.stress.shooting import make_problem
 
 
 def wall_friction_ratio(f):
