@@ -31,7 +31,7 @@ import time
 from dataclasses import dataclass, field
 
 from hopper.errors import HopperError, InvalidInput, NoMassFlowLimit, NoRadialField, SolverFailure
-from hopper.scene import DesignScene
+from hopper.scene import DesignScene, dem_scene_dict
 
 AM_GAP = {30.0: 1.2, 40.0: 0.35, 50.0: 0.15, 60.0: 0.07}
 """The largest gap (deg) between the radial-field limit and Arnold–McLean for φ_w = 0–0.9 φ (measured, docs/reference.md §3.6)."""
@@ -46,12 +46,15 @@ def am_gap(phi: float) -> float | None:
 
 @dataclass
 class Step:
-    """One answered question: its results, the model that produced them and the time it took (s)."""
+    """One answered question: its results, the model that produced them and the time it took (s); `detail` is the
+    model's own result the numbers were read from where a chart draws it (the wall loads' hopper.stress.walls.WallLoads
+    profile), not part of to_dict."""
 
     name: str
     model: str
     seconds: float
     result: dict = field(default_factory=dict)
+    detail: object = None
 
     def to_dict(self) -> dict:
         return {"model": self.model, "seconds": self.seconds, **self.result}
@@ -74,9 +77,10 @@ class Design:
 
 
 def _timed(name: str, run) -> Step:
+    """The Step of run(), which returns (model, result) or (model, result, detail)."""
     start = time.perf_counter()
-    model, result = run()
-    return Step(name, model, time.perf_counter() - start, result)
+    model, result, *detail = run()
+    return Step(name, model, time.perf_counter() - start, result, *detail)
 
 
 RADIAL_MODEL = "radial stress field existence limit (Jenike)"
@@ -274,9 +278,11 @@ def wall_angle_used(scene: DesignScene, stress_of, what: str) -> tuple[float, di
                    "phi_w_source": f"material.wall_friction at the stress it acts at: {what}, {stress:.4g} kPa"}
 
 
-def wall_loads(scene: DesignScene, pattern: str) -> tuple[str, dict]:
+def wall_loads(scene: DesignScene, pattern: str) -> tuple[str, dict, object]:
     """The peak wall normal stress and where it acts, and the switch stress; φ_w from a table at the peak stress.
-    Heights are above the hopper's (virtual) apex, for a flat bottom above the bin floor."""
+    Heights are above the hopper's (virtual) apex, for a flat bottom above the bin floor. The third item is the
+    profile along the wall (hopper.stress.walls.WallLoads, 101 rows) where the hopper's loads were solved, None for
+    Janssen's bin alone."""
     import numpy as np
 
     m, h = scene.material, scene.hopper
@@ -295,7 +301,7 @@ def wall_loads(scene: DesignScene, pattern: str) -> tuple[str, dict]:
             "peak_wall_normal_stress": peak(phi_w), "peak_height": bottom,
             "peak_height_datum": "the bin floor" if h.flat_bottom else "the hopper's virtual apex",
             "peak_region": "bin", "switch_stress": None, **echo,
-            "reason": "funnel flow: the hopper wall's passive stresses do not develop; Janssen's bin pressure"}
+            "reason": "funnel flow: the hopper wall's passive stresses do not develop; Janssen's bin pressure"}, None
     from hopper.stress.walls import wall_loads as loads_of
 
     def loads(phi_w: float):
@@ -315,7 +321,7 @@ def wall_loads(scene: DesignScene, pattern: str) -> tuple[str, dict]:
         "peak_wall_normal_stress": float(values[i]), "peak_height": float(result.heights_m[i]),
         "peak_height_datum": "the hopper's virtual apex", "peak_region": result.region[i], "peak_model": name,
         "switch_stress": result.switch_stress_kpa, "switch_stress_radial": result.switch_stress_radial_kpa,
-        "transition_height": result.transition_height_m, **echo, "reason": None}
+        "transition_height": result.transition_height_m, **echo, "reason": None}, result
 
 
 def outlet(scene: DesignScene, pattern: str) -> tuple[str, dict]:
@@ -424,24 +430,6 @@ def run_design(scene: DesignScene, progress=None) -> Design:
     return design
 
 
-def dem_scene_dict(scene: DesignScene) -> dict:
-    """The DEM scene (hopper/dem/scene.py) of a design scene: its DEM tables, with the particles' diameter and density
-    from [material] and the hopper from [hopper] (the converging height derived from the bin width; the scene
-    validation requires the bin and refuses a diameter or density in [particles])."""
-    m, h = scene.material, scene.hopper
-    data = {key: dict(scene.data[key]) for key in ("particles", "contact", "wall_contact", "fill", "run", "measure")
-            if key in scene.data}
-    data["particles"] = {**data["particles"], "diameter": m.particle_diameter, "density": m.particle_density}
-    hopper = {"half_angle": h.half_angle, "outlet": h.outlet, "bin_height": h.bin_height}
-    if h.flat_bottom:
-        hopper["width"] = h.bin_width
-    else:
-        hopper["height"] = h.hopper_height
-    data["hopper"] = hopper
-    data["scene"] = {"dimension": 3 if h.geometry == "cone" else 2, "name": m.name or scene.path}
-    return data
-
-
 def dem(scene: DesignScene) -> tuple[str, dict]:
     """The DEM run of the scene (hopper.dem): its rate, flow pattern and status."""
     from hopper.dem.scene import scene_from_dict
@@ -451,3 +439,98 @@ def dem(scene: DesignScene) -> tuple[str, dict]:
     keep = ("mass_flow_rate", "mass_flow_rate_error", "flow_pattern", "flow_pattern_metric", "status", "reason",
             "particles", "wall_time")
     return "DEM (hopper.dem; DEM values, not measurements)", {k: result.get(k) for k in keep}
+
+
+def _ms(seconds: float) -> str:
+    return f"{seconds * 1e3:.1f} ms" if seconds < 1 else f"{seconds:.2f} s"
+
+
+FLOW_PATTERN_NOT_ASKED = "not asked (analysis.flow_pattern = false)"
+
+
+def summary_lines(design: Design) -> list[tuple[str, str]]:
+    """(section, text) lines of the design's text summary (`hopper design`, and the report's results): flow pattern and margin, discharge by every model with their spread,
+    peak wall stress and where, switch stress, outlet, regime checks, time per step."""
+    out = []
+    steps = design.steps
+    if "flow_pattern" in steps:
+        r = steps["flow_pattern"].result
+        if r["mass_flow_limit"] is not None:
+            word = "inside" if r["margin"] >= 0 else "beyond"
+            despite = "although " if r["flow_pattern"] != "mass" and r["margin"] >= 0 else ""
+            text = (f"{r['flow_pattern']} flow: {despite}{abs(r['margin']):.2f}° {word} the mass-flow limit "
+                    f"{r['mass_flow_limit']:.2f}°" + (f" (±{r['margin_error']:.3g}°)" if r["margin_error"] is not None
+                                                      else "") + (f"; {r['reason']}" if r["reason"] else ""))
+        else:
+            text = f"{r['flow_pattern']} flow" + (f": {r['reason']}" if r["reason"] else "")
+        out.append(("flow pattern", f"{text} [{steps['flow_pattern'].model}]"))
+    elif not design.scene.analysis["flow_pattern"]:
+        out.append(("flow pattern", FLOW_PATTERN_NOT_ASKED))
+    if "discharge" in steps:
+        r = steps["discharge"].result
+        cone = design.scene.hopper.geometry == "cone"
+        unit, symbol = ("kg/s", "V/√(g d_o)") if cone else ("kg/(s·m)", "V/√(g B)")
+        parts = [f"{x['model']} {x['mass_flow_rate']:.4g} {unit} ({symbol} = {x['dimensionless_discharge']:.3f})"
+                 if x["applies"] else f"{x['model']}: does not apply" for x in r["results"]]
+        spread = f"; spread ×{r['spread']:.2f} (largest over smallest)" if r["spread"] is not None else ""
+        rec = r.get("recommended")
+        if rec and rec["model"] is not None:
+            lo, hi = rec["mass_flow_rate_band"]
+            out.append(("discharge", f"recommended {rec['model']} {rec['mass_flow_rate']:.4g} {unit}, band "
+                                     f"{lo:.4g}–{hi:.4g} {unit} (± {100 * rec['relative_error']:.1f} %): {rec['reason']}"))
+        out.append(("discharge", f"no rate: {r['reason']}" if r["reason"] else "; ".join(parts) + spread))
+        out += [("discharge", f"caveat: {c}") for c in dict.fromkeys(c for x in r["results"] for c in x["caveats"])]
+    if "wall_loads" in steps:
+        r = steps["wall_loads"].result
+        text = (f"peak wall normal stress {r['peak_wall_normal_stress']:.4g} kPa at {r['peak_height']:.3g} m above "
+                f"{r['peak_height_datum']} ({r['peak_region']}" + (f", {r['peak_model']})" if r.get("peak_model")
+                                                                    else ")")
+                + ("" if "phi_w_stress" not in r else f" with φ_w = {r['phi_w']:.4g}° ({r['phi_w_source']})"))
+        if r["switch_stress"] is not None:
+            text += (f"; switch stress {r['switch_stress']:.4g} kPa at the transition "
+                     f"({r['switch_stress_radial']:.4g} kPa with the radial field's ratio)")
+        out.append(("wall loads", f"{text} [{steps['wall_loads'].model}]"))
+    if "outlet" in steps:
+        r = steps["outlet"].result
+        if r["min_outlet"] is not None:
+            text = (f"flow factor {r['flow_factor']:.4g}, critical stress {r['critical_stress']:.4g} kPa, minimum "
+                    f"outlet {r['min_outlet']:.4g} m: the outlet {design.scene.hopper.outlet:g} m "
+                    + ("does not arch" if design.scene.hopper.outlet >= r["min_outlet"] else "ARCHES"))
+        elif r["rathole_diameter"] is not None:
+            text = f"critical rathole diameter {r['rathole_diameter']:.4g} m (funnel flow)" + (
+                f"; wider than the bin's {r['bin_width']:g} m: any rathole that fits in the bin is stable (design it "
+                "for mass flow)" if r["rathole_diameter"] > r["bin_width"] else "")
+        else:
+            text = r["min_outlet_reason"] if r["flow_pattern"] == "mass" else r["rathole_diameter_reason"]
+        out.append(("outlet", text))
+    if "funnel_flow" in steps:
+        r = steps["funnel_flow"].result
+        contact = (r["wall_contact_reason"] if r["wall_contact_height"] is None
+                   else f"the flowing zone reaches the wall at {r['wall_contact_height']:.3g} m")
+        out.append(("funnel-flow field", f"{contact} [{steps['funnel_flow'].model}]"))
+    if "regime" in steps:
+        r = steps["regime"].result
+        if r["shear_rate"] is None:
+            out.append(("regime", r["reason"]))
+        else:
+            checks = ", ".join(f"{c['name'].replace('_', ' ')} "
+                               + ("" if c["value"] is None else f"{c['value']:.3g} ")
+                               + ("" if c.get("stokes_number") is None else
+                                  f"(= 9 × the Stokes number {c['stokes_number']:.3g}: one group) ") + c["verdict"]
+                               for c in r["checks"])
+            out.append(("regime", f"γ̇ ≈ {r['shear_rate']:.3g} 1/s at the outlet: {checks}"
+                                  + ("" if r["trusted"] else f"; {r['reason']}")))
+            for c in r["checks"]:
+                if c["verdict"] in ("fails", "caution"):
+                    out.append((f"  {c['name'].replace('_', ' ')}", c["consequence"]))
+    if "dem" in steps:
+        r = steps["dem"].result
+        unit = "kg/s" if design.scene.hopper.geometry == "cone" else "kg/(s·m)"
+        rate = ("no rate" if r["mass_flow_rate"] is None else
+                f"{r['mass_flow_rate']:.4g} ± {r['mass_flow_rate_error']:.2g} {unit}")
+        out.append(("DEM", f"{rate} (DEM, {r['particles']} particles), {r['flow_pattern']} flow, {r['status']}"))
+    for name, reason in design.skipped.items():
+        out.append((name.replace("_", " "), f"not answered: {reason}"))
+    out.append(("time per step", ", ".join(f"{n.replace('_', ' ')} {_ms(s.seconds)}" for n, s in steps.items())
+                + f"; total {_ms(sum(s.seconds for s in steps.values()))}"))
+    return out

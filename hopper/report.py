@@ -12,6 +12,7 @@ import os
 from pathlib import Path
 
 from hopper import __version__
+from hopper.design import FLOW_PATTERN_NOT_ASKED, summary_lines
 from hopper.errors import HopperError, InvalidInput
 from hopper.files import check_directory, check_output, write_text, write_together
 
@@ -87,16 +88,12 @@ def _figures(design) -> list[tuple[str, str, object]]:
                          label="this design")
         _legend_below(fig)
         figures.append(("mass_flow", caption, fig))
-    pattern = design.steps["flow_pattern"].result.get("flow_pattern") if "flow_pattern" in design.steps else None
-    if "wall_loads" in design.steps and not h.flat_bottom and pattern != "funnel":
+    loads = design.steps["wall_loads"].detail if "wall_loads" in design.steps else None
+    if loads is not None:  # the profile the design's wall loads were read from (None: Janssen's bin alone)
         from hopper.charts.walls import wall_stress_figure
-        from hopper.cli.design import FLOW_PATTERN_NOT_ASKED
-        from hopper.stress.walls import wall_loads
 
-        loads = wall_loads(m.phi, design.steps["wall_loads"].result["phi_w"], h.half_angle, h.geometry, h.outlet,
-                           h.bin_width, h.bin_height, m.bulk_density, rows=101)
         figures.append(("wall_stress", "Wall normal stress along the hopper and the bin"
-                        + ("" if pattern else f"; the flow pattern: {FLOW_PATTERN_NOT_ASKED}"),
+                        + ("" if "flow_pattern" in design.steps else f"; the flow pattern: {FLOW_PATTERN_NOT_ASKED}"),
                         wall_stress_figure(loads)))
     if not h.flat_bottom:
         try:
@@ -151,13 +148,6 @@ def _png(figure) -> bytes:
     return buffer.getvalue()
 
 
-def _rows(design) -> list[tuple[str, str]]:
-    """(section, text) lines of the results: the same as the text summary."""
-    from hopper.cli.design import summary_lines
-
-    return summary_lines(design)
-
-
 def write_report(design, path: str) -> dict:
     """Write the report to `path` (.html or .md); returns what was written."""
     fmt = check_report(path)
@@ -193,7 +183,7 @@ def _html(title: str, design, data: dict, figures) -> str:
              "img{max-width:100%;display:block;margin:1em 0}.caption{color:#555;font-size:90%}</style></head><body>",
              f"<h1>{e(title)}</h1>", f"<p>hopper {e(__version__)} — every number with the model that "
              "produced it, its stated error and its time.</p>", "<h2>Results</h2><table id='results'>"]
-    for section, text in _rows(design):
+    for section, text in summary_lines(design):
         parts.append(f"<tr><th>{e(section)}</th><td>{e(text)}</td></tr>")
     parts.append("</table><h2>Charts</h2>")
     for key, caption, png in figures:
@@ -219,7 +209,7 @@ def _html(title: str, design, data: dict, figures) -> str:
 def _markdown(title: str, design, data: dict, figures, names) -> str:
     lines = [f"# {title}", "", f"hopper {__version__}: every number with the model that produced it, its "
              "stated error and its time.", "", "## Results", "", "| | |", "|---|---|"]
-    lines += [f"| {section} | {text.replace('|', '/')} |" for section, text in _rows(design)]
+    lines += [f"| {section} | {text.replace('|', '/')} |" for section, text in summary_lines(design)]
     lines += ["", "## Charts", ""]
     lines += [f"![{caption}]({name})\n\n*{caption}*\n" for (key, caption, _), name in zip(figures, names)]
     lines += ["## Inputs", "", "| key | value |", "|---|---|"]

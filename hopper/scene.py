@@ -332,19 +332,35 @@ def load(path: str) -> DesignScene:
 def load_dem_scene(path: str):
     """The DEM scene (hopper.dem.scene.Scene) of a file in either format: a DEM scene as it is, or a design scene with
     its DEM tables ([particles], [contact], [run], ...), the particles and the hopper taken from [material] and
-    [hopper] (hopper.design.dem_scene_dict). One file serves `hopper design` and `hopper dem run`."""
+    [hopper] (dem_scene_dict). One file serves `hopper design` and `hopper dem run`."""
     from hopper.dem.scene import load_scene, scene_from_dict as dem_scene_from_dict
 
     data = _read(path)
     if "material" not in data:
         return load_scene(path)
-    from hopper.design import dem_scene_dict
-
     for table in ("particles", "contact", "run"):
         if table not in data:
             raise InvalidInput(f"a design scene needs the DEM table [{table}] to run in the DEM (hopper/dem/scene.py)")
     scene = scene_from_dict({**data, "analysis": {**data.get("analysis", {}), "dem": True}}, path)
     return dem_scene_from_dict(dem_scene_dict(scene))
+
+
+def dem_scene_dict(scene: DesignScene) -> dict:
+    """The DEM scene (hopper/dem/scene.py) of a design scene: its DEM tables, with the particles' diameter and density
+    from [material] and the hopper from [hopper] (the converging height derived from the bin width; the scene
+    validation requires the bin and refuses a diameter or density in [particles])."""
+    m, h = scene.material, scene.hopper
+    data = {key: dict(scene.data[key]) for key in ("particles", "contact", "wall_contact", "fill", "run", "measure")
+            if key in scene.data}
+    data["particles"] = {**data["particles"], "diameter": m.particle_diameter, "density": m.particle_density}
+    hopper = {"half_angle": h.half_angle, "outlet": h.outlet, "bin_height": h.bin_height}
+    if h.flat_bottom:
+        hopper["width"] = h.bin_width
+    else:
+        hopper["height"] = h.hopper_height
+    data["hopper"] = hopper
+    data["scene"] = {"dimension": 3 if h.geometry == "cone" else 2, "name": m.name or scene.path}
+    return data
 
 
 def default_scene() -> DesignScene:

@@ -10,8 +10,7 @@ import pytest
 from click.testing import CliRunner
 
 from hopper.cli import main
-from hopper.cli.design import summary_lines
-from hopper.design import run_design
+from hopper.design import run_design, summary_lines
 from hopper.scene import default_scene, scene_from_dict
 
 EXAMPLES = sorted((pathlib.Path(__file__).parent.parent / "examples").glob("design-*.toml"))
@@ -293,9 +292,8 @@ discharge_time = 2.0
 
 
 def test_the_dem_runs_only_when_asked_and_on_the_scene_it_was_given(tmp_path):
-    from hopper.design import dem_scene_dict
     from hopper.dem.scene import scene_from_dict as dem_scene
-    from hopper.scene import load
+    from hopper.scene import dem_scene_dict, load
 
     path = tmp_path / "dem.toml"
     path.write_text(DEM_SCENE)
@@ -374,8 +372,6 @@ def test_the_steps_echo_the_flow_pattern_they_assume_also_when_it_is_not_asked()
 def test_the_summary_says_funnel_flow_inside_the_existence_limit_is_despite_it():
     """A 45° cone of φ = 25°, φ_w = 15° is funnel flow 1.47° inside Jenike's existence limit (the velocity vanishes
     inside): the summary says "although", never a bare "funnel flow: … inside the mass-flow limit"."""
-    from hopper.cli.design import summary_lines
-
     d = run_design(scene_from_dict({"material": {"phi": 25.0, "phi_w": 15.0, "bulk_density": 1500.0},
                                     "hopper": {"geometry": "cone", "half_angle": 45.0, "outlet": 0.1}}))
     text = dict(summary_lines(d))["flow pattern"]

@@ -47,6 +47,26 @@ def test_a_report_without_the_flow_pattern_says_it_was_not_asked(tmp_path):
     assert "Wall normal stress along the hopper and the bin; the flow pattern: not asked" in text
 
 
+def test_the_report_draws_the_wall_loads_the_design_computed(tmp_path, monkeypatch):
+    """The wall-stress chart is the design's own profile (its wall-loads step), drawn, not solved again: with the
+    solver gone after the design ran, the report still draws it, point for point the step's profile."""
+    from hopper import report
+    from hopper.stress import walls
+
+    design = run_design(default_scene())
+    profile = design.steps["wall_loads"].detail
+    assert design.steps["wall_loads"].result["peak_wall_normal_stress"] == pytest.approx(
+        float(max(profile.wall_normal_kpa.max(), profile.slice_wall_normal_kpa.max())))
+
+    def solved_again(*args, **kwargs):
+        raise AssertionError("the report solved the wall loads again")
+
+    monkeypatch.setattr(walls, "wall_loads", solved_again)
+    figures = {key: fig for key, _, fig in report._figures(design)}
+    line = figures["wall_stress"].axes[0].get_lines()[0]
+    np.testing.assert_allclose(line.get_xdata(), profile.wall_normal_kpa[np.asarray(profile.region) == "hopper"])
+
+
 def test_a_report_path_that_cannot_be_written_is_refused_before_the_work(tmp_path, user_error):
     user_error(CliRunner().invoke(main, ["design", "--report", str(tmp_path / "r.pdf")]), "extension")
     user_error(CliRunner().invoke(main, ["design", "--report", str(tmp_path / "missing" / "r.html")]), "directory")

@@ -4,11 +4,13 @@ as DEM."""
 from __future__ import annotations
 
 import itertools
+import os
 
 import numpy as np
 from matplotlib.figure import Figure
 
 from hopper.charts.discharge import discharge_chart
+from hopper.charts.output import save_figure
 from hopper.errors import HopperError
 from hopper.flow import MODELS
 from hopper.flow.measured import MeasuredPoint
@@ -172,3 +174,15 @@ def fields_figure(summary: dict, fields: dict) -> Figure:
                                                           "(DEM)")
     figure.suptitle(f"Velocity fields in the steady window (DEM; {summary['scene']}): r and h in m", fontsize="small")
     return figure
+
+
+def save_sweep_charts(summary: dict, fields: dict, output: str) -> None:
+    """The charts of a sweep in its directory `output` (hopper.crosscheck.sweep.OUTPUTS): index.png, discharge.png,
+    profiles.png and, where any run wrote its fields (fields: half-angle → the first seed's fields or None),
+    fields.png."""
+    save_figure(index_figure(summary), os.path.join(output, "index.png"))
+    save_figure(discharge_figure(summary), os.path.join(output, "discharge.png"))
+    save_figure(profiles_figure(summary), os.path.join(output, "profiles.png"))
+    drawn = {t: f for t, f in fields.items() if f is not None}
+    if drawn:
+        save_figure(fields_figure(summary, drawn), os.path.join(output, "fields.png"))

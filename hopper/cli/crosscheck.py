@@ -203,7 +203,9 @@ def crosscheck(scene_file: str, half_angles: str, outlets: str | None, jobs: int
 
     DEM points are DEM results, not measurements. Exit status: 0 done; 2 bad input; 130 interrupted (rerun the same
     command to resume: finished points are kept, running ones resume from their checkpoints)."""
+    from hopper.charts.crosscheck import save_sweep_charts
     from hopper.cli import progress
+    from hopper.cli.calibrate import calibrate_with_progress
     from hopper.crosscheck.outlets import run_outlet_sweep
     from hopper.crosscheck.sweep import run_sweep
     from hopper.tables import parse_list
@@ -214,9 +216,10 @@ def crosscheck(scene_file: str, half_angles: str, outlets: str | None, jobs: int
         jobs = os.cpu_count() or 1
     shown = progress.SweepProgress(as_json)
     common = dict(jobs=jobs, quick=quick, calibration_file=calibration_file, progress=shown.say,
-                  calibrator=shown.calibrate, on_point=shown.point, seeds=seeds, scheduler=scheduler)
+                  calibrator=lambda scene, protocol: calibrate_with_progress(scene, protocol, as_json),
+                  on_point=shown.point, seeds=seeds, scheduler=scheduler)
     try:
-        summary = (run_sweep(scene_file, angles, output, **common) if ratios is None
+        summary = (run_sweep(scene_file, angles, output, charts=save_sweep_charts, **common) if ratios is None
                    else run_outlet_sweep(scene_file, angles, ratios, output, **common))
     except KeyboardInterrupt:
         shown.close()

@@ -89,7 +89,8 @@ def bar(total: int, label: str, as_json: bool, initial: int = 0) -> Iterator[Bar
 
 class SweepProgress:
     """A sweep's progress (hopper.crosscheck.sweep.run_sweep) when it is shown: its messages (above the bar while
-    there is one), a bar over the half-angles once the points run, and the calibration's bar (hopper.cli.calibrate)."""
+    there is one) and a bar over the half-angles once the points run (the calibration's bar is
+    hopper.cli.calibrate.calibrate_with_progress)."""
 
     def __init__(self, as_json: bool):
         self.as_json = as_json
@@ -108,11 +109,6 @@ class SweepProgress:
             self.bar = Bar(total, "crosscheck points", initial=done, bound=False)
         else:
             self.bar.update(done - self.bar.position)
-
-    def calibrate(self, scene, protocol):
-        from hopper.cli.calibrate import calibrate_with_progress
-
-        return calibrate_with_progress(scene, protocol, self.as_json)
 
     def close(self) -> None:
         if self.bar is not None:

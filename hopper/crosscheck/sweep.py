@@ -284,14 +284,16 @@ def run_all(output: str, swept: dict[Run, Scene], threshold: float, jobs: int, s
 
 def run_sweep(scene_file: str, half_angles: Sequence[float], output: str, jobs: int = 1, quick: bool = False,
               calibration_file: str | None = None, progress: Callable[[str], None] | None = None,
-              charts: bool = True, calibrator: Callable | None = None,
+              charts: Callable[[dict, dict, str], None] | None = None, calibrator: Callable | None = None,
               on_point: Callable[[int, int], None] | None = None, seeds: int | None = None,
               scheduler=None) -> dict:
     """The sweep over half-angles (module docstring); returns the summary. Every half-angle is run from `seeds` fill
     seeds (DEFAULT_SEEDS; hopper.crosscheck.ensemble); `scheduler`: the address of a Dask cluster to run the points
     on (hopper.crosscheck.executor), else `jobs` local processes. progress(message) tells what happens;
     calibrator(scene, protocol) replaces hopper.dem.calibrate.calibrate (a progress bar around it); on_point(done,
-    total) is called once the finished runs are known and after each run."""
+    total) is called once the finished runs are known and after each run; charts(summary, fields, output) writes the
+    charts (hopper.charts.crosscheck.save_sweep_charts; fields: the first seed's at each half-angle, None where it
+    wrote none), none without it."""
     say = progress or (lambda msg: None)
     half_angles = check_half_angles(half_angles)
     setup = prepare(scene_file, output, quick, calibration_file, seeds, jobs, say, calibrator)
@@ -307,17 +309,8 @@ def run_sweep(scene_file: str, half_angles: Sequence[float], output: str, jobs: 
     check_finite(summary)  # before points.csv and summary.json are written from it
     files.write_text(os.path.join(output, "points.csv"), points.points_csv(summary["points"]), "points.csv")
     write_json(os.path.join(output, "summary.json"), summary, "summary.json")
-    if charts:
-        from hopper.charts.crosscheck import discharge_figure, fields_figure, index_figure, profiles_figure
-        from hopper.charts.output import save_figure
-
-        save_figure(index_figure(summary), os.path.join(output, "index.png"))
-        save_figure(discharge_figure(summary), os.path.join(output, "discharge.png"))
-        save_figure(profiles_figure(summary), os.path.join(output, "profiles.png"))
-        first = {t: fields[Run(t, setup.seeds[0])] for t in half_angles}
-        drawn = {t: f for t, f in first.items() if f is not None}
-        if drawn:
-            save_figure(fields_figure(summary, drawn), os.path.join(output, "fields.png"))
+    if charts is not None:
+        charts(summary, {t: fields[Run(t, setup.seeds[0])] for t in half_angles}, output)
     return summary
 
 

@@ -18,8 +18,7 @@ CALIBRATION = str(HERE / "data" / "crosscheck-wedge-quick-calibration.json")
 def pool_sweep(tmp_path_factory):
     """One half-angle from two fill seeds on the local pool of two processes."""
     out = tmp_path_factory.mktemp("pool") / "out"
-    summary = sweep.run_sweep(SCENE, [25.0], str(out), jobs=2, quick=True, calibration_file=CALIBRATION, seeds=2,
-                              charts=False)
+    summary = sweep.run_sweep(SCENE, [25.0], str(out), jobs=2, quick=True, calibration_file=CALIBRATION, seeds=2)
     return out, summary
 
 
@@ -41,7 +40,7 @@ def test_a_dask_cluster_gives_the_same_points_as_the_process_pool(pool_sweep, tm
     out, summary = pool_sweep
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         again = sweep.run_sweep(SCENE, [25.0], str(tmp_path / "dask"), quick=True, calibration_file=CALIBRATION,
-                                seeds=2, charts=False, scheduler=cluster.scheduler_address)
+                                seeds=2, scheduler=cluster.scheduler_address)
     assert (tmp_path / "dask" / "points.csv").read_text() == (out / "points.csv").read_text()
     strip = lambda p: {k: v for k, v in p.items() if k not in ("wall_time", "members")}  # noqa: E731
     assert strip(again["points"][0]) == strip(json.loads(json.dumps(summary["points"][0])))

@@ -6,6 +6,7 @@ import shutil
 import pytest
 from click.testing import CliRunner
 
+from hopper.charts.crosscheck import save_sweep_charts
 from hopper.cli import main
 from hopper.crosscheck import ensemble, points, scenes, sweep
 from hopper.dem.simulate import Simulation
@@ -25,7 +26,8 @@ CALIBRATION = str(pathlib.Path(__file__).parent / "data" / "crosscheck-wedge-qui
 def tiny(tmp_path_factory):
     """The whole pipeline once from the saved calibration: two DEM points in two worker processes, the outputs."""
     out = tmp_path_factory.mktemp("sweep") / "out"
-    summary = sweep.run_sweep(SCENE, ANGLES, str(out), jobs=2, quick=True, calibration_file=CALIBRATION)
+    summary = sweep.run_sweep(SCENE, ANGLES, str(out), jobs=2, quick=True, calibration_file=CALIBRATION,
+                              charts=save_sweep_charts)
     return out, summary
 
 
@@ -296,7 +298,7 @@ def test_a_damaged_point_file_is_run_again_with_a_note(tiny, tmp_path, monkeypat
     point.write_text(damage(point.read_text()))
     calls = _rerun_saved(monkeypatch, copy)
     said = []
-    summary = sweep.run_sweep(SCENE, ANGLES, str(copy), jobs=1, quick=True, charts=False, progress=said.append,
+    summary = sweep.run_sweep(SCENE, ANGLES, str(copy), jobs=1, quick=True, progress=said.append,
                               calibration_file=CALIBRATION)
     assert calls == ["15_seed1"] and any("15_seed1.json" in line and "run again" in line for line in said), said
     assert (copy / "points.csv").read_text() == (out / "points.csv").read_text()
@@ -314,7 +316,7 @@ def test_a_nan_in_the_summary_is_refused_before_anything_is_written(tiny, tmp_pa
     summarise = sweep.summarise
     monkeypatch.setattr(sweep, "summarise", lambda *a: {**summarise(*a), "outlet": float("nan")})
     with pytest.raises(NonFiniteResult):
-        sweep.run_sweep(SCENE, ANGLES, str(copy), jobs=1, quick=True, charts=False, calibration_file=CALIBRATION)
+        sweep.run_sweep(SCENE, ANGLES, str(copy), jobs=1, quick=True, calibration_file=CALIBRATION)
     assert {name: (copy / name).read_bytes() for name in before} == before
 
 
@@ -409,7 +411,7 @@ def test_a_damaged_fields_file_leaves_the_point_without_a_profile_and_says_so(ti
     shutil.copytree(out, copy)
     (copy / "fields" / "15_seed1.csv").write_text("r_m,h_m,solid_fraction\n0.1,oops\n")
     said = []
-    again = sweep.run_sweep(SCENE, ANGLES, str(copy), jobs=1, quick=True, charts=False,
+    again = sweep.run_sweep(SCENE, ANGLES, str(copy), jobs=1, quick=True,
                             calibration_file=CALIBRATION, progress=said.append)
     assert again["points"][0]["velocity_profile"] is None and again["points"][1]["velocity_profile"] is not None
     assert any("15_seed1.csv" in line and "damaged" in line for line in said), said
