@@ -298,14 +298,14 @@ def scene_from_dict(data: dict, path: str = "scene") -> DesignScene:
 
 def _dem_tables(data: dict) -> ContactLaw | None:
     """Check the DEM tables a design scene has: each a table, and [contact] with [wall_contact] valid contact laws
-    (hopper.dem.scene.contact_laws, the check `hopper dem run` makes); the particle law, or None without
+    (hopper.dem.scene_schema.contact_laws, the check `hopper dem run` makes); the particle law, or None without
     [contact]. InvalidInput names the table or key."""
     for table in DEM_TABLES:
         if table in data and not isinstance(data[table], dict):
             raise InvalidInput(f"[{table}] must be a table, got {data[table]!r}")
     if "contact" not in data and "wall_contact" not in data:
         return None
-    from hopper.dem.scene import contact_laws
+    from hopper.dem.scene_schema import contact_laws
 
     return contact_laws(data)[0]
 

@@ -1,8 +1,9 @@
-"""The package's layers, from its static import graph (every `import` and `from ... import` in the source, those inside
-functions included, read with ast): no module imports itself round a circle, and only the presentation layer imports
-the presentation layer. The presentation layer is the CLI (hopper/cli), the benchmarks (hopper/bench), the charts
-(hopper/charts) and the design report (hopper/report.py, which draws a Design with the charts); the models, the
-DEM, the crosscheck and the design below them take what they show as arguments (a chart writer, a progress callback)."""
+"""The package's layers, from its static import graph (every `import` and `from ... import` in the source, those
+inside functions included, read with ast; not those under `if TYPE_CHECKING:`, which never run): no module imports
+itself round a circle, and only the presentation layer imports the presentation layer. The presentation layer is the
+CLI (hopper/cli), the benchmarks (hopper/bench), the charts (hopper/charts) and the design report (hopper/report.py,
+which draws a Design with the charts); the models, the DEM, the crosscheck and the design below them take what they
+show as arguments (a chart writer, a progress callback)."""
 import ast
 from pathlib import Path
 
@@ -24,12 +25,23 @@ def _owner(name: str) -> str | None:
     return name or None
 
 
+def _nodes(tree: ast.AST):
+    """Every node of the tree but those under `if TYPE_CHECKING:` (imports for the type checker alone, never run: a
+    function may name the type of an argument whose module imports it)."""
+    for child in ast.iter_child_nodes(tree):
+        if isinstance(child, ast.If) and ast.unparse(child.test) in ("TYPE_CHECKING", "typing.TYPE_CHECKING"):
+            yield from (n for branch in child.orelse for n in (branch, *_nodes(branch)))
+            continue
+        yield child
+        yield from _nodes(child)
+
+
 def imports(module: str) -> set[str]:
-    """The package modules `module` imports anywhere in its source."""
+    """The package modules `module` imports anywhere in its source when it runs."""
     path = MODULES[module]
     package = module if path.name == "__init__.py" else module.rpartition(".")[0]
     found = set()
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+    for node in _nodes(ast.parse(path.read_text(encoding="utf-8"))):
         if isinstance(node, ast.Import):
             found |= {_owner(a.name) for a in node.names if a.name.split(".")[0] == "hopper"}
         elif isinstance(node, ast.ImportFrom):
@@ -85,6 +97,7 @@ def test_the_graph_sees_imports_inside_functions_and_of_submodules():
     assert {"hopper.cli.app", "hopper.cli.dem"} <= GRAPH["hopper.cli"]
     assert {"hopper.stress.limits", "hopper.stress.walls", "hopper.outlet.design"} <= GRAPH["hopper.design"]
     assert _cycles({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": {"a"}}) == [["a", "b", "c"]]
+    assert "hopper.dem.scene" not in GRAPH["hopper.dem.budget"]  # its Scene is a type hint (TYPE_CHECKING) only
 
 
 def test_no_module_imports_itself_round_a_circle():

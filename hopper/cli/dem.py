@@ -175,12 +175,13 @@ def dem_run(ctx: click.Context, scene_file: str, as_json: bool, dump_dir: str | 
         files.check_not_inputs([deck + suffix for suffix in ("", DATA_SUFFIX, ".log", ".series")], [scene_file],
                                "deck (--deck)")
         if dump_dir is not None and dump_every is None:
-            dump_every = max(1, int(sum(scene.step_limits())) // 100)
+            dump_every = max(1, int(sum(step_limits(scene))) // 100)
         data, fields = run_scene(scene, deck, ranks, dump_dir, dump_every, oversubscribe=oversubscribe)
         data.update(engine="lammps", ranks=ranks, deck=deck)
     else:
         from hopper.cli import progress
         from hopper.dem import integrate
+        from hopper.dem.budget import step_limits
 
         progress.compiling_notice([integrate.advance], "DEM", as_json)
         try:

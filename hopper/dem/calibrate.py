@@ -64,7 +64,8 @@ from hopper.dem import shearcell as S
 from hopper.dem.contact import ContactLaw, collision_time_eq13_2
 from hopper.dem.history import row_width
 from hopper.dem.measure import section_area
-from hopper.dem.scene import MAX_PARTICLE_STEPS, MAX_STATIC_OVERLAP, Scene, check_fits_memory, particle_bytes
+from hopper.dem.budget import MAX_PARTICLE_STEPS, check_fits_memory, particle_bytes
+from hopper.dem.scene import MAX_STATIC_OVERLAP, Scene
 from hopper.dem.simulate import Interrupted, sigint_deferred
 from hopper.dem.system import particle_mass
 from hopper.errors import InvalidInput, SolverFailure
@@ -828,7 +829,7 @@ def check_work(scene: Scene, protocol: Protocol, pressure: float, dt: float) -> 
 
 def memory_estimate(scene: Scene, protocol: Protocol) -> float:
     """Peak memory (bytes, an upper estimate) of the larger of the two cells, which live one after the other:
-    hopper.dem.scene.particle_bytes with the cell's 64-bit neighbour indices and two wall-contact rows per particle
+    hopper.dem.budget.particle_bytes with the cell's 64-bit neighbour indices and two wall-contact rows per particle
     (hopper.dem.shearcell), plus its cell list (three int64 per particle at most)."""
     dim = scene.dim
     n = float(max(protocol.bulk_count(dim), protocol.wall_count(dim) if protocol.wall else 0))
@@ -839,7 +840,7 @@ def memory_estimate(scene: Scene, protocol: Protocol) -> float:
 
 def check_memory(scene: Scene, protocol: Protocol) -> None:
     """Refuse a calibration whose cells need more than the share of the machine's memory a `dem run` may take
-    (hopper.dem.scene.check_fits_memory)."""
+    (hopper.dem.budget.check_fits_memory)."""
     n = max(protocol.bulk_count(scene.dim), protocol.wall_count(scene.dim) if protocol.wall else 0)
     check_fits_memory(memory_estimate(scene, protocol), f"--particles: a shear cell of {n} particles")
 

@@ -33,7 +33,8 @@ from hopper.dem import integrate as K
 from hopper.dem import lammps_deck
 from hopper.dem.cells import build_neighbours
 from hopper.dem.lammps import LammpsMissing, available, lammps_env
-from hopper.dem.scene import Scene, check_fits_memory, scene_from_dict
+from hopper.dem.budget import check_fits_memory, memory_estimate
+from hopper.dem.scene import Scene, scene_from_dict
 from hopper.dem.system import KernelState, System
 from hopper.errors import HopperError, InvalidInput
 
@@ -241,15 +242,15 @@ def usable_cores() -> int:
 def check_ranks(scene: Scene, ranks: int, oversubscribe: bool = False) -> None:
     """Refuse more MPI ranks than usable_cores() unless `oversubscribe` (ranks that share a core run slower than one
     rank alone: --np 4 on 2 cores was reported 30 times slower than --np 1), and ranks whose memory, each RANK_MEMORY plus
-    the whole scene's arrays (every rank gathers the whole state: Scene.memory_estimate), exceeds the machine's
-    share (hopper.dem.scene.check_fits_memory)."""
+    the whole scene's arrays (every rank gathers the whole state: hopper.dem.budget.memory_estimate), exceeds the machine's
+    share (hopper.dem.budget.check_fits_memory)."""
     if not isinstance(ranks, int) or ranks < 1:
         raise InvalidInput(f"--np must be a positive whole number of MPI ranks, got {ranks!r}")
     cores = usable_cores()
     if ranks > cores and not oversubscribe:
         raise InvalidInput(f"--np {ranks}: more MPI ranks than the {cores} cores this process may use; ranks that "
                            "share a core run slower than one rank alone (give --oversubscribe to run them anyway)")
-    per_rank = RANK_MEMORY + sum(scene.memory_estimate().values())
+    per_rank = RANK_MEMORY + sum(memory_estimate(scene).values())
     check_fits_memory(ranks * per_rank, f"--np {ranks}: {ranks} MPI ranks of about {per_rank / 2**20:.0f} MiB each")
 
 

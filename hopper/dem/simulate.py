@@ -29,6 +29,7 @@ from hopper.dem import integrate as K
 from hopper.dem import measure
 from hopper.dem.history import pool_is_consistent
 from hopper.dem.measure import CLOGGED, STALLED, WINDOW_NOT_REACHED
+from hopper.dem.budget import step_limits
 from hopper.dem.scene import Scene
 from hopper.dem.snapshot import write_extxyz
 from hopper.dem.system import System, save_npz
@@ -161,7 +162,7 @@ class Simulation:
         self.next_dump = 0
         self.layout = measure.field_layout(scene.dim, scene.measure["cell"], scene.top_radius, scene.wall_top)
         self.tc = scene.collision_time()["t_c"]
-        self.limits = tuple(int(n) for n in scene.step_limits())  # the scene was checked: finite and bounded
+        self.limits = tuple(int(n) for n in step_limits(scene))  # the scene was checked: finite and bounded
         self.free_fall = scene.free_fall_time()
 
     # ------------------------------------------------------------------ schedule

@@ -16,6 +16,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 
 from hopper import units
 from hopper.cli import main
+from hopper.dem import budget, scene_schema
 from hopper.dem import scene as scene_module
 from hopper.dem.scene import load_scene
 from hopper.dem.simulate import Simulation
@@ -427,8 +428,8 @@ def scene_mutations(draw) -> bytes:
     if kind == "truncate":
         return TINY.encode()[: draw(st.integers(0, len(TINY)))]
     if kind == "add":
-        table = draw(st.sampled_from(sorted(scene_module._KEYS)))
-        key = draw(st.sampled_from(sorted(scene_module._KEYS[table]) + ["colour"]))
+        table = draw(st.sampled_from(sorted(scene_schema._KEYS)))
+        key = draw(st.sampled_from(sorted(scene_schema._KEYS[table]) + ["colour"]))
         return _set(TINY, table, key, draw(st.sampled_from(VALUES))).encode()
     k = draw(st.sampled_from(LINES))
     if kind == "delete":
@@ -443,7 +444,7 @@ def scene_mutations(draw) -> bytes:
 def test_fuzz_scene_files_keep_the_error_contract(tmp_path, content):
     p = tmp_path / "fuzz.toml"
     p.write_bytes(content)
-    with mock.patch.object(scene_module, "MAX_PARTICLE_STEPS", FUZZ_WORK_LIMIT):
+    with mock.patch.object(budget, "MAX_PARTICLE_STEPS", FUZZ_WORK_LIMIT):
         check_contract(run("dem", "run", str(p), "--json"))
 
 
@@ -491,7 +492,7 @@ def test_fuzz_checkpoints_keep_the_error_contract(tmp_path, checkpoint, data):
     else:
         a[key] = _mutate(a[key], how)
     path = _save(tmp_path / "fuzz.npz", a)
-    with mock.patch.object(scene_module, "MAX_PARTICLE_STEPS", FUZZ_WORK_LIMIT):
+    with mock.patch.object(budget, "MAX_PARTICLE_STEPS", FUZZ_WORK_LIMIT):
         check_contract(run("dem", "run", scene_path, "--json", "--checkpoint", path))
 
 

@@ -408,7 +408,7 @@ def test_the_memory_estimate_bounds_the_arrays_of_a_shear_cell():
 
 @pytest.mark.parametrize("changes", [{"strain": 1e9}, {"inertial_number": 1e-12}, {"pressure": 1e-27}])
 def test_a_calibration_over_the_particle_step_budget_is_refused_with_the_planned_work(no_cells, changes):
-    from hopper.dem.scene import MAX_PARTICLE_STEPS
+    from hopper.dem.budget import MAX_PARTICLE_STEPS
 
     sc = scene()
     protocol = replace(C.Protocol(), **{"pressure": pressure(sc), **changes})

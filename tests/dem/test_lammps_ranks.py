@@ -8,7 +8,8 @@ import os
 import pytest
 
 from hopper.dem import lammps_engine as E
-from hopper.dem.scene import RAM_FRACTION, physical_memory, scene_from_dict
+from hopper.dem.budget import RAM_FRACTION, memory_estimate, physical_memory
+from hopper.dem.scene import scene_from_dict
 from hopper.errors import InvalidInput
 
 CONE = {
@@ -49,7 +50,7 @@ def test_ranks_are_refused_where_their_memory_exceeds_the_machines_share(tmp_pat
     """Every rank holds RANK_MEMORY and the whole scene's arrays: the most ranks is RAM_FRACTION of the memory over
     that, one more is refused, even oversubscribed."""
     scene = scene_from_dict(copy.deepcopy(CONE))
-    per_rank = E.RANK_MEMORY + sum(scene.memory_estimate().values())
+    per_rank = E.RANK_MEMORY + sum(memory_estimate(scene).values())
     most = int(RAM_FRACTION * physical_memory() // per_rank)
     E.check_ranks(scene, most, oversubscribe=True)
     with pytest.raises(InvalidInput, match="GiB of memory"):

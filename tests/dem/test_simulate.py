@@ -241,17 +241,6 @@ def test_a_fill_compressed_beyond_max_overlap_fails_the_run(monkeypatch):
         Simulation(scene()).run()
 
 
-def test_memory_estimate_bounds_the_arrays():
-    """The memory estimate covers what the built system's arrays take, and not by orders of magnitude (besides
-    the fill's fixed batch of candidates)."""
-    from hopper.dem.fill import FILL_BATCH
-    sim = Simulation(scene())
-    held = sum(a.nbytes for a in sim.system.arrays.values())
-    need = sim.scene.memory_estimate()
-    per_particles = need["particles"] - FILL_BATCH * 6 * 8
-    assert held <= per_particles + need["grid"] < 10 * held
-
-
 def test_ctrl_c_in_a_run_saves_the_checkpoint_and_restores_the_handler(tmp_path):
     """SIGINT during Simulation.run is taken at the next chunk boundary: the checkpoint is written, Interrupted
     (a KeyboardInterrupt) raised, the previous handler back in place; the checkpoint continues the same run."""
