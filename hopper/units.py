@@ -189,7 +189,7 @@ UNITS.update({
 
 # ---------------------------------------------------------------------- DEM calibration (hopper dem calibrate)
 UNITS.update({
-    # hopper dem calibrate (hopper.dem.calibrate.Calibration.to_dict; 2D per metre of depth, plane=True)
+    # hopper dem calibrate (hopper.dem.calibration_results.Calibration.to_dict; 2D per metre of depth, plane=True)
     "phi_error": "deg", "phi_w_error": "deg", "bulk_density_error": "kg/m³", "solid_fraction": DIMENSIONLESS,
     "solid_fraction_error": DIMENSIONLESS, "inertial_number": DIMENSIONLESS, "phi_fast": "deg",
     "phi_fast_error": "deg", "phi_slow": "deg", "phi_slow_error": "deg", "inertial_number_slow": DIMENSIONLESS,

@@ -68,22 +68,24 @@ def cases(quick: bool = False) -> list[dict]:
 
 def run_case(case: dict, quick: bool = False) -> dict:
     """One row: φ (with both rates, stress ratio, solid fraction) or φ_w (with the fit), and its wall time."""
-    from hopper.dem import calibrate as C
+    from hopper.dem.calibration_cells import measure_phi, measure_phi_w
+    from hopper.dem.calibration_maps import pressure_for_stiffness, time_step, weighted_mean
+    from hopper.dem.calibration_protocol import Protocol, quick_protocol
 
     scene = reference_scene(case["dimension"], case["friction"], case["rolling_friction"],
                             case.get("wall_friction", 0.2))
-    protocol = C.quick_protocol(scene.dim) if quick else C.Protocol()
-    pressure = C.pressure_for_stiffness(scene.particle_law, scene.dim, scene.diameter, case["stiffness_number"])
-    dt = C.time_step(scene, pressure)
+    protocol = quick_protocol(scene.dim) if quick else Protocol()
+    pressure = pressure_for_stiffness(scene.particle_law, scene.dim, scene.diameter, case["stiffness_number"])
+    dt = time_step(scene, pressure)
     start = time.perf_counter()
     row = dict(case)
     if case["kind"] == "bulk":
-        (fast, slow), n, steps = C.measure_phi(scene, protocol, pressure, dt)
-        phi, phi_e = C._weighted([fast.phi, slow.phi], [fast.phi_error, slow.phi_error])
-        nu, nu_e = C._weighted([fast.solid_fraction, slow.solid_fraction],
-                               [fast.solid_fraction_error, slow.solid_fraction_error])
-        mu, mu_e = C._weighted([fast.stress_ratio, slow.stress_ratio],
-                               [fast.stress_ratio_error, slow.stress_ratio_error])
+        (fast, slow), n, steps = measure_phi(scene, protocol, pressure, dt)
+        phi, phi_e = weighted_mean([fast.phi, slow.phi], [fast.phi_error, slow.phi_error])
+        nu, nu_e = weighted_mean([fast.solid_fraction, slow.solid_fraction],
+                                 [fast.solid_fraction_error, slow.solid_fraction_error])
+        mu, mu_e = weighted_mean([fast.stress_ratio, slow.stress_ratio],
+                                 [fast.stress_ratio_error, slow.stress_ratio_error])
         row.update(phi=phi, phi_error=phi_e, phi_fast=fast.phi, phi_fast_error=fast.phi_error, phi_slow=slow.phi,
                    phi_slow_error=slow.phi_error, stress_ratio=mu, stress_ratio_error=mu_e, solid_fraction=nu,
                    solid_fraction_error=nu_e, principal_angle=0.5 * (fast.principal_angle + slow.principal_angle),
@@ -91,7 +93,7 @@ def run_case(case: dict, quick: bool = False) -> dict:
                    steps=steps,
                    rates_agree=abs(fast.phi - slow.phi) <= 2 * (fast.phi_error**2 + slow.phi_error**2) ** 0.5)
     else:
-        wall, steps = C.measure_phi_w(scene, replace(protocol, wall=True), pressure, dt)
+        wall, steps = measure_phi_w(scene, replace(protocol, wall=True), pressure, dt)
         row.update(phi_w=wall.phi_w, phi_w_error=wall.phi_w_error, fit_intercept=wall.intercept / 1e3,
                    fit_intercept_error=wall.intercept_error / 1e3, through_origin=wall.through_origin,
                    slip=min(w.slip for w in wall.loads), particles=wall.particles, steps=steps)

@@ -11,50 +11,6 @@ from hopper.cli.app import bench, emit
 from hopper.cli.dem import dem
 
 
-def _g(x, fmt: str = ".3g") -> str:
-    return "n/a" if x is None else format(x, fmt)
-
-
-def format_calibration(r: dict) -> str:
-    """The calibration for people (the JSON has every number)."""
-    fast, slow = r["rates"]
-    agree = "the rates agree" if r["rates_agree"] else "THE RATES DISAGREE"
-    lines = [
-        f"φ (effective angle of internal friction)  {r['phi']:.2f} ± {r['phi_error']:.2f}°   (I = "
-        f"{fast['inertial_number']:.3g}: {fast['phi']:.2f} ± {fast['phi_error']:.2f}°; I = "
-        f"{slow['inertial_number']:.3g}: {slow['phi']:.2f} ± {slow['phi_error']:.2f}°; {agree})",
-    ]
-    wall = r["wall"]
-    if wall is not None:
-        origin = "passes through the origin" if wall["through_origin"] else "does NOT pass through the origin"
-        slips = ", ".join(f"{w['slip']:.2f}" for w in wall["loads"])
-        lines.append(
-            f"φ_w (wall friction angle)                 {wall['phi_w']:.2f} ± {wall['phi_w_error']:.2f}°   (bound "
-            f"arctan μ_w = {r['phi_w_bound']:.2f}°; wall yield locus τ_w = a + b σ_w: b = {wall['fit_slope']:.4f} "
-            f"± {wall['fit_slope_error']:.2g}, a = {wall['fit_intercept']:.3g} ± {wall['fit_intercept_error']:.2g} "
-            f"kPa, {origin}; slip {slips})")
-        loads = "; ".join(f"{w['wall_normal_stress']:.4g} kPa: τ_w/σ_w = {w['friction_ratio']:.4f} ± "
-                          f"{w['friction_ratio_error']:.2g}" for w in wall["loads"])
-        lines.append(f"wall loads                                {loads}")
-    lines += [
-        f"bulk density (steady flow)                {r['bulk_density']:.4g} ± {r['bulk_density_error']:.2g} kg/m³  "
-        f"(solid fraction {r['solid_fraction']:.4f} ± {r['solid_fraction_error']:.2g}"
-        f"{', area fraction of discs per unit depth' if r['dimension'] == 2 else ''})",
-        f"stress state (I = {fast['inertial_number']:.3g})                σ_xy/σ_yy = {fast['stress_ratio']:.4f} ± "
-        f"{fast['stress_ratio_error']:.2g}; major principal axis {fast['principal_angle']:.1f}° from the flow "
-        f"(45° if coaxial); (σ_xx − σ_yy)/σ_yy = {fast['normal_stress_difference']:.3f}"
-        + (f"; b = (σ_2 − σ_3)/(σ_1 − σ_3) = {_g(fast['intermediate'], '.2f')}" if r["dimension"] == 3 else ""),
-        f"cell                                      {r['particles']} {'discs' if r['dimension'] == 2 else 'spheres'}"
-        f", P = {r['pressure']:.4g} kPa ({r['pressure_source']}), stiffness number κ = {r['stiffness_number']:.3g}, "
-        f"dt = {r['dt']:.3g} s",
-        f"run                                       {r['steps']} steps, {r['wall_time']:.0f} s wall; errors: "
-        f"{r['error_method']}",
-    ]
-    if r["message"]:
-        lines.append(f"note                                      {r['message']}")
-    return "\n".join(lines)
-
-
 def _positive_finite(ctx, param, value):
     if value is not None and not (math.isfinite(value) and value > 0):
         raise click.BadParameter(f"must be a positive number, got {value}")
@@ -67,12 +23,13 @@ def calibrate_with_progress(scene, protocol, as_json: bool):
     from hopper.cli import progress
     from hopper.dem import calibrate as C
     from hopper.dem import shearcell
+    from hopper.dem.calibration_maps import time_step
 
     progress.compiling_notice([shearcell.advance], "shear-cell", as_json)
     if not progress.shown(as_json):
         return C.calibrate(scene, protocol)
     p = protocol.pressure if protocol.pressure is not None else C.default_pressure(scene)[0]
-    total = C.planned_steps(scene, protocol, p, C.time_step(scene, p))
+    total = C.planned_steps(scene, protocol, p, time_step(scene, p))
     with progress.bar(total, "calibrate", as_json) as bar:
         return C.calibrate(scene, protocol, progress=lambda n, phase, particles: bar.update(n, particles, phase=phase))
 
@@ -106,11 +63,13 @@ def dem_calibrate(scene_file: str, as_json: bool, quick: bool, pressure: float |
     from dataclasses import replace
 
     from hopper.dem import calibrate as C
+    from hopper.dem.calibration_protocol import Protocol, quick_protocol
+    from hopper.dem.calibration_results import format_calibration
     from hopper.scene import load_dem_scene  # a DEM scene, or a design scene with its DEM tables (as `dem run`)
 
     scene = load_dem_scene(scene_file)
     C.check_material(scene)
-    protocol = C.quick_protocol(scene.dim) if quick else C.Protocol()
+    protocol = quick_protocol(scene.dim) if quick else Protocol()
     changes = {"inertial_number": inertial_number}
     if pressure is not None:
         changes["pressure"] = pressure * 1e3

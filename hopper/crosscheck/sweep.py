@@ -99,7 +99,8 @@ def load_calibration(path: str) -> dict:
 
 
 def _calibrate(scene: Scene, quick: bool, say: Callable[[str], None], calibrator: Callable | None = None) -> dict:
-    from hopper.dem.calibrate import Protocol, calibrate, quick_protocol
+    from hopper.dem.calibrate import calibrate
+    from hopper.dem.calibration_protocol import Protocol, quick_protocol
 
     say(f"crosscheck: calibrating the material ({'quick protocol' if quick else 'full protocol'}) ...")
     result = (calibrator or calibrate)(scene, quick_protocol(scene.dim) if quick else Protocol()).to_dict()

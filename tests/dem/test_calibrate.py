@@ -1,6 +1,7 @@
-"""DEM calibration (hopper.dem.calibrate, hopper.dem.shearcell, `hopper dem calibrate`; docs/reference.md §13):
-the φ mapping, the virial against the energy, Lees–Edwards momentum and shear profile, the friction angles of
-frictionless and frictional discs, the wall friction bound, seeds, and the CLI's JSON and error contract.
+"""DEM calibration (hopper.dem.calibrate and its cells, protocol and results on hopper.dem.shearcell, `hopper dem
+calibrate`; docs/reference.md §13; the pure maps are tests/dem/test_calibration_maps.py): the virial against the
+energy, Lees–Edwards momentum and shear profile, the friction angles of frictionless and frictional discs, the wall
+friction bound, seeds, and the CLI's JSON and error contract.
 
 Small cells at a low stiffness number (κ = 300) keep the file fast; the README numbers come from `hopper bench
 calibrate`."""
@@ -16,6 +17,10 @@ from click.testing import CliRunner
 from hopper import units
 from hopper.cli import main
 from hopper.dem import calibrate as C
+from hopper.dem import calibration_cells as cells
+from hopper.dem import calibration_maps as maps
+from hopper.dem import calibration_protocol as protocols
+from hopper.dem import calibration_results as results
 from hopper.dem import shearcell as S
 from hopper.dem.scene import scene_from_dict
 from hopper.errors import InvalidInput
@@ -41,65 +46,15 @@ def scene(dim=2, friction=0.4, wall_friction=0.2, seed=4, **contact):
 
 
 def pressure(sc, kappa=KAPPA):
-    return C.pressure_for_stiffness(sc.particle_law, sc.dim, sc.diameter, kappa)
+    return maps.pressure_for_stiffness(sc.particle_law, sc.dim, sc.diameter, kappa)
 
 
 def compacted(sc, n, kappa=KAPPA):
     p = pressure(sc, kappa)
-    return C.bulk_cell(sc, n, p, C.time_step(sc, p))
+    return cells.bulk_cell(sc, n, p, maps.time_step(sc, p))
 
 
 # ------------------------------------------------------------------------------------------- the φ mapping
-def test_phi_from_a_mohr_circle_is_the_tangent_from_the_origin():
-    """A steady state with principal stresses P(1 ± sin φ) at any orientation gives φ back; with σ_xx = σ_yy
-    (coaxial simple shear) sin φ = σ_xy/σ_yy, which is not tan φ."""
-    for phi, angle in ((25.0, 45.0), (35.0, 30.0), (10.0, 60.0)):
-        s = math.sin(math.radians(phi))
-        a = math.radians(angle)
-        rot = np.array([[math.cos(a), -math.sin(a), 0], [math.sin(a), math.cos(a), 0], [0, 0, 1]])
-        sigma = rot @ np.diag([2.0 * (1 + s), 2.0 * (1 - s), 2.0]) @ rot.T
-        got = C.jenike_angle(sigma, 3)
-        assert got["phi"] == pytest.approx(phi, abs=1e-12)
-        assert got["principal_angle"] == pytest.approx(angle, abs=1e-9)
-        assert got["intermediate"] == pytest.approx(0.5, abs=1e-12)
-    coaxial = np.array([[1.0, 0.4, 0], [0.4, 1.0, 0], [0, 0, 1.0]])
-    got = C.jenike_angle(coaxial, 2)
-    assert math.sin(math.radians(got["phi"])) == pytest.approx(0.4, rel=1e-12) == got["stress_ratio"]
-    assert got["phi"] - math.degrees(math.atan(0.4)) > 1.0  # reading σ_xy/σ_yy as tan φ underestimates φ by > 1°
-
-
-def test_out_of_plane_stress_outside_the_in_plane_circle_takes_the_full_tensor():
-    sigma = np.diag([1.0, 1.0, 3.0])
-    sigma[0, 1] = sigma[1, 0] = 0.2
-    got = C.jenike_angle(sigma, 3)
-    assert not got["phi_plane"]
-    assert got["phi"] == pytest.approx(math.degrees(math.asin((3.0 - 0.8) / (3.0 + 0.8))), abs=1e-9)
-
-
-def test_wall_locus_fit_recovers_a_line():
-    sigma = np.array([1.0, 2.0, 4.0])
-    fit = C.fit_wall_locus(sigma, 0.05 + 0.3 * sigma, np.full(3, 0.01))
-    assert fit["slope"] == pytest.approx(0.3) and fit["intercept"] == pytest.approx(0.05)
-    through = C.fit_wall_locus(sigma, 0.3 * sigma, np.full(3, 0.01))
-    assert through["slope0"] == pytest.approx(0.3) and abs(through["intercept"]) < 1e-12
-
-
-def test_the_locus_misses_the_origin_only_where_its_intercept_is_significant_and_matters():
-    """An intercept counts only beyond two standard errors of the fit's own (loads scattering by 1e-3 of the stress
-    hide one of 1e-4 of the loads), and only if it moves φ_w at the smallest load by the 0.01° φ_w is reported to: one
-    of 1e-4 of the loads resolved by a near-exact fit (every contact at its Coulomb limit) moves it by about 0.004°
-    and passes; one of 1e-2 of the loads moves it by about 0.35° and misses the origin."""
-    sigma = np.array([1.0, 2.0, 4.0])
-    rng = np.random.default_rng(5)
-    for intercept, noise, through in ((1e-4, 1e-3, True), (1e-4, 1e-7, True), (1e-2, 1e-7, False)):
-        tau = intercept * sigma.min() + 0.3 * sigma + noise * rng.standard_normal(3)
-        fit = C.fit_wall_locus(sigma, tau, np.full(3, noise))
-        assert abs(fit["intercept"] - intercept) < 3 * fit["intercept_error"] + 1e-12
-        assert C.passes_through_origin(fit, sigma.min()) is through, (intercept, noise)
-    significant = C.fit_wall_locus(sigma, 1e-4 + 0.3 * sigma, np.full(3, 1e-9))
-    assert abs(significant["intercept"]) > 2 * significant["intercept_error"]  # resolved, yet it does not matter
-    shift = math.degrees(math.atan(1e-4 + 0.3)) - math.degrees(math.atan(significant["slope0"]))
-    assert 0.0 < shift < C.PHI_W_RESOLUTION and C.passes_through_origin(significant, 1.0)
 
 
 # ------------------------------------------------------------------------------------------- the cell itself
@@ -110,7 +65,7 @@ def test_virial_is_the_derivative_of_the_elastic_energy(dim, n):
     E = Σ ½ K δ² summed here independently over all pairs and images."""
     sc = scene(dim, friction=0.0)
     cell, servo = compacted(sc, n)
-    C.shear(cell, servo, 1e-2, 0.15)
+    cells.shear(cell, servo, 1e-2, 0.15)
     cell.set_shear_rate(0.0)  # relax at the pressure, then hold the volume
     p = servo["pressure"]
     for mode in (S.AXIAL, S.OFF):
@@ -163,14 +118,14 @@ def test_static_packing_carries_the_applied_pressure():
     sc = scene(2, friction=0.5)
     p = pressure(sc)
     cell, servo = compacted(sc, 200)
-    assert np.trace(cell.stress()[:2, :2]) / 2 == pytest.approx(p, rel=C.SETTLED_STRESS)
-    layer, _ = C.wall_cell(sc, 200, p, p, C.time_step(sc, p))
+    assert np.trace(cell.stress()[:2, :2]) / 2 == pytest.approx(p, rel=cells.SETTLED_STRESS)
+    layer, _ = cells.wall_cell(sc, 200, p, p, maps.time_step(sc, p))
     layer.set_servo(S.OFF)
     layer.start_measuring()
     layer.advance(4000)
     m = layer.stop_measuring()
     area = layer.area
-    assert m["top_fy"] / area == pytest.approx(p, rel=C.SETTLED_STRESS)
+    assert m["top_fy"] / area == pytest.approx(p, rel=cells.SETTLED_STRESS)
     assert -m["wall_fy"] == pytest.approx(m["top_fy"], rel=1e-3)
     height = layer.c[S.LY]
     radius = float(np.mean(layer.a["rad"]))
@@ -212,10 +167,10 @@ def disc_phi():
     for mu in (0.0, 0.4):
         sc = scene(2, friction=mu)
         cell, servo = compacted(sc, 300)
-        C.shear(cell, servo, C.PRESHEAR_INERTIAL_NUMBER, 0.5)
-        C.shear(cell, servo, 1e-3, 0.05)
-        blocks = C.shear(cell, servo, 1e-3, 0.6, 3)
-        out[mu] = C._rate_result(blocks, 2, 1e-3, 0.0, cell.c[S.DT], 300)
+        cells.shear(cell, servo, protocols.PRESHEAR_INERTIAL_NUMBER, 0.5)
+        cells.shear(cell, servo, 1e-3, 0.05)
+        blocks = cells.shear(cell, servo, 1e-3, 0.6, 3)
+        out[mu] = cells._rate_result(blocks, 2, 1e-3, 0.0, cell.c[S.DT], 300)
     return out
 
 
@@ -237,7 +192,7 @@ def test_friction_angle_rises_with_particle_friction(disc_phi):
 
 
 # ------------------------------------------------------------------------------------------- φ_w
-WALL = C.Protocol(wall_particles=150, transient_slide=0.05, slide=0.2, wall_blocks=3)
+WALL = protocols.Protocol(wall_particles=150, transient_slide=0.05, slide=0.2, wall_blocks=3)
 
 
 @pytest.fixture(scope="module")
@@ -246,7 +201,7 @@ def walls():
     for mu_w in (0.05, 0.15, 1.0):
         sc = scene(2, friction=0.5, wall_friction=mu_w)
         p = pressure(sc)
-        out[mu_w] = C.measure_phi_w(sc, WALL, p, C.time_step(sc, p))[0]
+        out[mu_w] = cells.measure_phi_w(sc, WALL, p, maps.time_step(sc, p))[0]
     return out
 
 
@@ -275,11 +230,11 @@ def test_wall_friction_rises_with_the_wall_material_and_is_capped_by_the_bulk(wa
         assert min(load.slip for load in wall.loads) > 0.8
     assert rough.phi_w < 25.0
     assert max(load.slip for load in rough.loads) < 0.5
-    assert "does not slide" in C.wall_message(rough) and C.wall_message(smooth) == ""
+    assert "does not slide" in results.wall_message(rough) and results.wall_message(smooth) == ""
 
 
 # ------------------------------------------------------------------------------------------- reproducibility
-TINY = C.Protocol(particles=200, wall_particles=120, preshear_strain=0.05, transient_strain=0.01, strain=0.04,
+TINY = protocols.Protocol(particles=200, wall_particles=120, preshear_strain=0.05, transient_strain=0.01, strain=0.04,
                   blocks=2, run_in_slide=0.02, transient_slide=0.01, slide=0.04, wall_blocks=2, loads=(1.0, 2.0))
 
 
@@ -302,10 +257,10 @@ def test_same_seed_gives_the_same_result_and_another_seed_does_not(nulls_without
 def test_every_null_of_a_calibration_has_its_reason(nulls_without_reason):
     """The protocol's defaults, a restitution instead of a damping rate, plane flow's missing intermediate stress:
     each null says why (a whole calibration: test_same_seed_gives_the_same_result_and_another_seed_does_not)."""
-    assert nulls_without_reason(C.Protocol().to_dict()) == []
+    assert nulls_without_reason(protocols.Protocol().to_dict()) == []
     assert nulls_without_reason(scene(2).particle_law.to_dict()) == []
     assert scene(2).particle_law.damping_rate is None
-    assert nulls_without_reason(C.jenike_angle(np.diag([2.0, 1.0, 1.5]), 2)) == []
+    assert nulls_without_reason(maps.jenike_angle(np.diag([2.0, 1.0, 1.5]), 2)) == []
 
 
 # ------------------------------------------------------------------------------------------- CLI
@@ -350,7 +305,7 @@ def test_cli_json_follows_the_vocabulary(tmp_path, monkeypatch):
     assert data["inertial_number"] == 1e-3 and data["inertial_number_slow"] == 5e-4
     assert data["parameters"]["seed"] == SCENE["scene"]["seed"] and data["version"]
     # the plan the budget is applied to bounds the steps the calibration took
-    prot = replace(C.quick_protocol(2), particles=200, strain=0.05, pressure=p * 1e3)
+    prot = replace(protocols.quick_protocol(2), particles=200, strain=0.05, pressure=p * 1e3)
     plan = C.planned_work(scene(), prot, p * 1e3, data["dt"])
     assert plan["steps"] <= data["steps"] <= plan["steps"] + plan["compaction_steps"]
     text = CliRunner().invoke(main, ["dem", "calibrate", path, "--quick", "--particles", "200", "--strain", "0.05",
@@ -383,13 +338,13 @@ def no_cells(monkeypatch):
     def built(*args, **kwargs):
         raise AssertionError("a cell was built")
 
-    monkeypatch.setattr(C, "bulk_cell", built)
-    monkeypatch.setattr(C, "wall_cell", built)
+    monkeypatch.setattr(cells, "bulk_cell", built)
+    monkeypatch.setattr(cells, "wall_cell", built)
 
 
 def test_a_calibration_too_large_for_the_memory_is_refused_before_any_cell(no_cells):
     with pytest.raises(InvalidInput, match="GiB of memory"):
-        C.calibrate(scene(), replace(C.Protocol(), particles=10**9))
+        C.calibrate(scene(), replace(protocols.Protocol(), particles=10**9))
 
 
 def test_the_memory_estimate_bounds_the_arrays_of_a_shear_cell():
@@ -403,7 +358,7 @@ def test_the_memory_estimate_bounds_the_arrays_of_a_shear_cell():
     cell = S.ShearCell(2, x, rad, sc.density, sc.particle_law, sc.wall_law, 1e-3, sc.run["skin"],
                        (side, side, 1.0), le=True)
     held = sum(a.nbytes for a in cell.a.values())
-    assert held <= C.memory_estimate(sc, replace(C.Protocol(), particles=n, wall_particles=n))
+    assert held <= C.memory_estimate(sc, replace(protocols.Protocol(), particles=n, wall_particles=n))
 
 
 @pytest.mark.parametrize("changes", [{"strain": 1e9}, {"inertial_number": 1e-12}, {"pressure": 1e-27}])
@@ -411,9 +366,9 @@ def test_a_calibration_over_the_particle_step_budget_is_refused_with_the_planned
     from hopper.dem.budget import MAX_PARTICLE_STEPS
 
     sc = scene()
-    protocol = replace(C.Protocol(), **{"pressure": pressure(sc), **changes})
+    protocol = replace(protocols.Protocol(), **{"pressure": pressure(sc), **changes})
     p = protocol.pressure
-    planned = C.planned_work(sc, protocol, p, C.time_step(sc, p))
+    planned = C.planned_work(sc, protocol, p, maps.time_step(sc, p))
     assert planned["particle_steps"] > MAX_PARTICLE_STEPS
     with pytest.raises(InvalidInput, match="particle-steps") as exc:
         C.calibrate(sc, protocol)
@@ -422,8 +377,8 @@ def test_a_calibration_over_the_particle_step_budget_is_refused_with_the_planned
 
 def test_the_planned_work_scales_as_strain_over_the_inertial_number_and_one_over_root_pressure():
     sc = scene()
-    base = replace(C.Protocol(), pressure=pressure(sc), preshear_strain=0.0, wall=False)
-    dt = C.time_step(sc, base.pressure)
+    base = replace(protocols.Protocol(), pressure=pressure(sc), preshear_strain=0.0, wall=False)
+    dt = maps.time_step(sc, base.pressure)
 
     def steps(**changes):
         prot = replace(base, **changes)
@@ -437,12 +392,12 @@ def test_the_planned_work_scales_as_strain_over_the_inertial_number_and_one_over
 def test_a_pressure_that_presses_the_grains_into_each_other_is_refused(no_cells):
     sc = scene()
     with pytest.raises(InvalidInput, match="--pressure"):
-        C.calibrate(sc, replace(C.Protocol(), pressure=1e33))
+        C.calibrate(sc, replace(protocols.Protocol(), pressure=1e33))
     from hopper.dem.scene import MAX_STATIC_OVERLAP
 
     law = sc.particle_law
-    most = C.pressure_for_stiffness(law, sc.dim, sc.diameter, sc.diameter / (MAX_STATIC_OVERLAP * sc.d_min))
-    assert C._overlap(law, sc.dim, sc.diameter, most) == pytest.approx(MAX_STATIC_OVERLAP * sc.d_min)
+    most = maps.pressure_for_stiffness(law, sc.dim, sc.diameter, sc.diameter / (MAX_STATIC_OVERLAP * sc.d_min))
+    assert maps.contact_overlap(law, sc.dim, sc.diameter, most) == pytest.approx(MAX_STATIC_OVERLAP * sc.d_min)
     C.check_pressure(sc, 0.999 * most)
     with pytest.raises(InvalidInput):
         C.check_pressure(sc, 1.001 * most)
@@ -465,7 +420,7 @@ def test_cli_unbounded_calibrations_are_one_line_and_exit_2(tmp_path, no_cells, 
 # ---------------------------------------------------------------------------------------------- what a result states
 def _rates(sc, p):
     """Two stand-in RateResults (no cell is sheared): what calibrate() reports around them is under test."""
-    rate = C.RateResult(
+    rate = results.RateResult(
         inertial_number=1e-3, shear_rate=1.0, strain=1.0, steps=1, phi=24.0, phi_error=0.3, stress_ratio=0.4,
         stress_ratio_error=0.01, solid_fraction=0.58, solid_fraction_error=1e-3, normal_stress=p, principal_angle=45.0,
         normal_stress_difference=0.0, intermediate=0.3 if sc.dim == 3 else None,
@@ -484,19 +439,19 @@ def no_shearing(monkeypatch):
 def test_a_result_states_the_measured_seed_spread_and_a_quick_one_its_bias(no_shearing, nulls_without_reason, dim):
     sc = scene(dim)
     p = pressure(sc)
-    quick = C.calibrate(sc, replace(C.quick_protocol(dim), pressure=p, wall=False)).to_dict()
-    full = C.calibrate(sc, replace(C.Protocol(), pressure=p, wall=False)).to_dict()
+    quick = C.calibrate(sc, replace(protocols.quick_protocol(dim), pressure=p, wall=False)).to_dict()
+    full = C.calibrate(sc, replace(protocols.Protocol(), pressure=p, wall=False)).to_dict()
     assert quick["parameters"]["protocol"]["quick"] and not full["parameters"]["protocol"]["quick"]
-    bias, error = C.QUICK_PHI_BIAS[3]
+    bias, error = protocols.QUICK_PHI_BIAS[3]
     assert error > 0  # measured over seeds (docs/reference.md §13.4)
     stated = f"{bias:+.1f} ± {error:.1f}°"
-    assert stated in quick["message"] and C.REPEATABILITY_MATERIAL in quick["message"]
+    assert stated in quick["message"] and protocols.REPEATABILITY_MATERIAL in quick["message"]
     assert "quick" not in full["message"] and full["quick_bias"] is None and full["quick_bias_reason"]
     if dim == 3:
         assert (quick["quick_bias"], quick["quick_bias_error"]) == (bias, error)
         # one seed's block error leaves out the spread over seeds, and says so, for each protocol its own
         for data, name in ((full, "full"), (quick, "quick")):
-            spread, seeds = C.PHI_SEED_SPREAD[3][name]
+            spread, seeds = protocols.PHI_SEED_SPREAD[3][name]
             assert spread > 0 and seeds >= 3
             assert data["phi_seed_spread"] == spread and f"{spread:.1f}° over {seeds} seeds" in data["error_method"]
     else:
@@ -515,10 +470,10 @@ def test_the_stiffness_number_reported_is_that_of_the_cell(no_shearing, dim):
     sc = scene(dim)
     k, d = sc.particle_law.stiffness, sc.diameter
     p = pressure(sc, 500.0)
-    given = C.calibrate(sc, replace(C.quick_protocol(dim), pressure=p, wall=False)).to_dict()
+    given = C.calibrate(sc, replace(protocols.quick_protocol(dim), pressure=p, wall=False)).to_dict()
     assert given["pressure"] == pytest.approx(p / 1e3)  # kPa
     assert given["stiffness_number"] == pytest.approx(k / (p * d ** (dim - 2)), rel=1e-12)
-    default = C.calibrate(sc, replace(C.quick_protocol(dim), wall=False)).to_dict()
+    default = C.calibrate(sc, replace(protocols.quick_protocol(dim), wall=False)).to_dict()
     p = default["pressure"] * 1e3
     assert p == pytest.approx(C.default_pressure(sc)[0])
     assert default["stiffness_number"] == pytest.approx(k / (p * d ** (dim - 2)), rel=1e-12)

@@ -7,7 +7,7 @@ stress across the boundary as across any plane inside. Small systems built direc
 import numpy as np
 import pytest
 
-from hopper.dem import calibrate as C
+from hopper.dem import calibration_cells as C
 from hopper.dem import shearcell as S
 
 from .conftest import DENSITY, law, pair_dt
