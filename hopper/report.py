@@ -96,9 +96,11 @@ def _figures(design) -> list[tuple[str, str, object]]:
                         + ("" if "flow_pattern" in design.steps else f"; the flow pattern: {FLOW_PATTERN_NOT_ASKED}"),
                         wall_stress_figure(loads)))
     if not h.flat_bottom:
+        from hopper.charts.velocity import velocity_profile_figure
+
         try:
             figures.append(("velocity", "Radial velocity profile f(θ)/f(0) of the radial field across the hopper",
-                            _velocity_figure(m.phi, m.wall_angle, h.half_angle, h.geometry)))
+                            velocity_profile_figure(m.phi, m.wall_angle, h.half_angle, h.geometry)))
         except HopperError:
             pass
     half_angles = np.arange(3.0, 60.01, 3.0)
@@ -116,27 +118,6 @@ def _legend_below(figure) -> None:
     if ax.get_legend() is not None:
         ax.get_legend().remove()
     figure.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=3, fontsize="x-small")
-
-
-def _velocity_figure(phi: float, phi_w: float, half_angle: float, geometry: str):
-    """f(θ)/f(0) against θ/θ_w (docs/reference.md §2.5): the profile panel of hopper.charts.velocity alone."""
-    import numpy as np
-    from matplotlib.figure import Figure
-
-    from hopper.flow.discharge import radial_field
-
-    field = radial_field(phi, phi_w, half_angle, geometry)
-    xi = np.linspace(0.0, 1.0, 101)
-    figure = Figure(figsize=(6.0, 4.0), layout="constrained")
-    ax = figure.add_subplot()
-    ax.plot(xi, field.velocity(xi * field.theta_w), "-", color="tab:blue")
-    ax.set_xlabel("θ / θ_w (axis 0, wall 1)")
-    ax.set_ylabel("radial velocity f(θ) / f(0)")
-    ax.set_xlim(0.0, 1.0)
-    ax.set_ylim(bottom=0.0)
-    ax.grid(alpha=0.3)
-    ax.set_title(f"Velocity across the {geometry}, φ = {phi:g}°, φ_w = {phi_w:g}°, θ_w = {half_angle:g}°")
-    return figure
 
 
 def _png(figure) -> bytes:

@@ -68,3 +68,21 @@ def velocity_chart(phi: float = 25.0, phi_w: float = 15.0, half_angle: float = 2
     right.set_ylabel("z / r_e (height above the apex)")
     right.set_title(f"Streamlines, equal flux intervals (φ_w = {phi_w:g}°)")
     return figure
+
+
+def velocity_profile_figure(phi: float, phi_w: float, half_angle: float, geometry: str) -> Figure:
+    """f(θ)/f(0) against θ/θ_w (docs/reference.md §2.5) at one half-angle, the profile panel of `velocity_chart`
+    alone (the design report's; the field is hopper.flow.discharge.radial_field's, cached, so a design that solved
+    it does not solve it again)."""
+    field = radial_field(phi, phi_w, half_angle, geometry)
+    xi = np.linspace(0.0, 1.0, 101)
+    figure = Figure(figsize=(6.0, 4.0), layout="constrained")
+    ax = figure.add_subplot()
+    ax.plot(xi, field.velocity(xi * field.theta_w), "-", color="tab:blue")
+    ax.set_xlabel("θ / θ_w (axis 0, wall 1)")
+    ax.set_ylabel("radial velocity f(θ) / f(0)")
+    ax.set_xlim(0.0, 1.0)
+    ax.set_ylim(bottom=0.0)
+    ax.grid(alpha=0.3)
+    ax.set_title(f"Velocity across the {geometry}, φ = {phi:g}°, φ_w = {phi_w:g}°, θ_w = {half_angle:g}°")
+    return figure

@@ -19,50 +19,6 @@ def dem() -> None:
     """Discrete element simulation of hopper discharge (2D discs in a wedge, 3D spheres in a cone or a slot)."""
 
 
-def _g(x: float | None, fmt: str = ".4g") -> str:
-    return "n/a" if x is None else format(x, fmt)
-
-
-def _format(r: dict, plane: bool) -> str:
-    unit = "kg/s per m of depth" if plane else "kg/s"
-    if r["mass_flow_rate"] is not None:
-        t0, t1 = r["window"]
-        rate = (f"{r['mass_flow_rate']:.4g} ± {r['mass_flow_rate_error']:.3g} {unit}  "
-                f"(window {t0:.3g}-{t1:.3g} s after opening)")
-    else:
-        rate = f"not measured ({r['status']}): {r['reason']}"
-    bev = {(b["k"], b["rose_tanaka"]): b for b in r["beverloo"]}
-    lo, hi, rt = bev[(1.5, False)], bev[(1.0, False)], bev[(1.5, True)]
-    if lo["applies"] or hi["applies"]:
-        beverloo = (f"{_g(lo['mass_flow_rate'])} - {_g(hi['mass_flow_rate'])} {unit}  (flat bottom; with the "
-                    f"Rose-Tanaka hopper factor {_g(rt['mass_flow_rate'])}; bulk solid fraction "
-                    f"{_g(r['bulk_solid_fraction'], '.3f')})")
-    else:
-        beverloo = f"does not apply: {hi['reason']}"
-    metric = r["flow_pattern_metric"]
-    err = r["flow_pattern_metric_error"]
-    pattern = (f"{r['flow_pattern']}  (mass-flow index, wall/centre speed {metric:.3f}"
-               f"{'' if err is None else f' ± {err:.2g}'}, mass flow if >= "
-               f"{r['mass_flow_threshold']:g})" if metric is not None
-               else f"{r['flow_pattern']}: {r['flow_pattern_reason']}")
-    mps = lambda x: "n/a" if x is None else f"{x / 1e6:.2f}"  # noqa: E731
-    lines = [
-        f"mass flow rate        {rate}",
-        f"Beverloo (k 1.5-1.0)  {beverloo}",
-        f"flow pattern          {pattern}",
-        f"throughput            {mps(r['particle_steps_per_second'])} M particle-steps/s "
-        f"(settle {mps(r['settle_particle_steps_per_second'])}, "
-        f"discharge {mps(r['discharge_particle_steps_per_second'])})",
-        f"run                   {r['particles']} particles, {r['steps']} steps of {r['dt']:.3g} s "
-        f"(t_c = {r['collision_time']:.3g} s), {r['wall_time']:.1f} s wall; {r['run_end']}; "
-        f"{r['discharged_fraction']:.1%} discharged",
-        f"status                {r['status']}",
-        f"engine                {r['engine']}"
-        + (f" on {r['ranks']} MPI ranks; deck {r['deck']}" if r["engine"] == "lammps" else ""),
-    ]
-    return "\n".join(lines)
-
-
 def _not_empty(ctx, param, value):
     if value is not None and not value.strip():
         raise click.BadParameter("must not be empty")
@@ -144,7 +100,7 @@ def dem_run(ctx: click.Context, scene_file: str, as_json: bool, dump_dir: str | 
 
     The checkpoint file, the dump directory and the deck are checked for writing before the run starts."""
     from hopper import files
-    from hopper.dem.simulate import Interrupted, Simulation, sigint_deferred
+    from hopper.dem.simulate import Interrupted, Simulation, format_run, sigint_deferred
     from hopper.errors import InvalidInput
     from hopper.scene import load_dem_scene as load_scene  # a DEM scene, or a design scene with its DEM tables
 
@@ -164,6 +120,7 @@ def dem_run(ctx: click.Context, scene_file: str, as_json: bool, dump_dir: str | 
         files.check_directory(dump_dir, "dump")
     scene = load_scene(scene_file)
     if engine == "lammps":
+        from hopper.dem.budget import step_limits
         from hopper.dem.lammps_deck import DATA_SUFFIX, check_translatable
         from hopper.dem.lammps_engine import check_ranks, run_scene
 
@@ -181,7 +138,6 @@ def dem_run(ctx: click.Context, scene_file: str, as_json: bool, dump_dir: str | 
     else:
         from hopper.cli import progress
         from hopper.dem import integrate
-        from hopper.dem.budget import step_limits
 
         progress.compiling_notice([integrate.advance], "DEM", as_json)
         try:
@@ -204,7 +160,7 @@ def dem_run(ctx: click.Context, scene_file: str, as_json: bool, dump_dir: str | 
         from hopper.dem.measure import fields_csv
 
         write_text(os.path.join(dump_dir, "fields.csv"), fields_csv(fields), "fields.csv")
-    emit(data, as_json, _format(data, scene.plane_flow), plane=scene.plane_flow)
+    emit(data, as_json, format_run(data, scene.plane_flow), plane=scene.plane_flow)
     if data["mass_flow_rate"] is None:
         ctx.exit(EXIT_NO_RATE)
 

@@ -137,6 +137,52 @@ class DemResult:
         return d
 
 
+def _g(x: float | None, fmt: str = ".4g") -> str:
+    return "n/a" if x is None else format(x, fmt)
+
+
+def format_run(r: dict, plane: bool) -> str:
+    """A run for people, from its JSON (DemResult.to_dict with the engine's keys: engine, and for LAMMPS ranks and
+    deck): what `hopper dem run` prints; `plane`: rates per metre of depth."""
+    unit = "kg/s per m of depth" if plane else "kg/s"
+    if r["mass_flow_rate"] is not None:
+        t0, t1 = r["window"]
+        rate = (f"{r['mass_flow_rate']:.4g} ± {r['mass_flow_rate_error']:.3g} {unit}  "
+                f"(window {t0:.3g}-{t1:.3g} s after opening)")
+    else:
+        rate = f"not measured ({r['status']}): {r['reason']}"
+    bev = {(b["k"], b["rose_tanaka"]): b for b in r["beverloo"]}
+    lo, hi, rt = bev[(1.5, False)], bev[(1.0, False)], bev[(1.5, True)]
+    if lo["applies"] or hi["applies"]:
+        beverloo = (f"{_g(lo['mass_flow_rate'])} - {_g(hi['mass_flow_rate'])} {unit}  (flat bottom; with the "
+                    f"Rose-Tanaka hopper factor {_g(rt['mass_flow_rate'])}; bulk solid fraction "
+                    f"{_g(r['bulk_solid_fraction'], '.3f')})")
+    else:
+        beverloo = f"does not apply: {hi['reason']}"
+    metric = r["flow_pattern_metric"]
+    err = r["flow_pattern_metric_error"]
+    pattern = (f"{r['flow_pattern']}  (mass-flow index, wall/centre speed {metric:.3f}"
+               f"{'' if err is None else f' ± {err:.2g}'}, mass flow if >= "
+               f"{r['mass_flow_threshold']:g})" if metric is not None
+               else f"{r['flow_pattern']}: {r['flow_pattern_reason']}")
+    mps = lambda x: "n/a" if x is None else f"{x / 1e6:.2f}"  # noqa: E731
+    lines = [
+        f"mass flow rate        {rate}",
+        f"Beverloo (k 1.5-1.0)  {beverloo}",
+        f"flow pattern          {pattern}",
+        f"throughput            {mps(r['particle_steps_per_second'])} M particle-steps/s "
+        f"(settle {mps(r['settle_particle_steps_per_second'])}, "
+        f"discharge {mps(r['discharge_particle_steps_per_second'])})",
+        f"run                   {r['particles']} particles, {r['steps']} steps of {r['dt']:.3g} s "
+        f"(t_c = {r['collision_time']:.3g} s), {r['wall_time']:.1f} s wall; {r['run_end']}; "
+        f"{r['discharged_fraction']:.1%} discharged",
+        f"status                {r['status']}",
+        f"engine                {r['engine']}"
+        + (f" on {r['ranks']} MPI ranks; deck {r['deck']}" if r["engine"] == "lammps" else ""),
+    ]
+    return "\n".join(lines)
+
+
 def _rate(work: float, seconds: float) -> float | None:
     return work / seconds if seconds > 0 else None
 

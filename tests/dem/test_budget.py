@@ -7,16 +7,7 @@ from hopper.dem.fill import FILL_BATCH
 from hopper.dem.scene import scene_from_dict
 from hopper.dem.simulate import Simulation
 
-#: a small 2D wedge in reduced units (d = m = g = 1), as tests/dem/test_simulate.py's
-SMALL = {
-    "scene": {"dimension": 2, "seed": 7, "gravity": 1.0},
-    "particles": {"count": 250, "diameter": 1.0, "dispersity": 0.2, "density": 4 / math.pi},
-    "contact": {"stiffness": 2.0e4, "restitution": 0.5, "friction": 0.5},
-    "wall_contact": {"friction": 0.3},
-    "hopper": {"half_angle": 25.0, "outlet": 6.0, "height": 15.0, "bin_height": 30.0},
-    "fill": {"solid_fraction": 0.4, "ke_threshold": 1e-3},
-    "run": {"discharge_time": 15.0},
-}
+from .test_simulate import SMALL  # a small 2D wedge in reduced units (d = m = g = 1)
 
 
 def test_the_step_bounds_are_the_phase_times_over_the_time_step():
