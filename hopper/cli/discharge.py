@@ -5,37 +5,6 @@ from hopper.cli import options as opt
 from hopper.cli.app import bench, emit, main
 
 
-def format_results(results, errors: dict | None = None) -> str:
-    """A small text table of DischargeResults (with each model's measured error where `errors` gives it); a model
-    that does not apply shows its reason; the size term each used, once."""
-    r0 = results[0]
-    per = " per metre of slot" if r0.geometry == "wedge" else ""
-    symbol = "V/sqrt(g d_o)" if r0.geometry == "cone" else "V/sqrt(g B)"
-    lines = [
-        f"{r0.geometry}, phi = {r0.phi_deg:g}°, phi_w = {r0.phi_w_deg:g}°, half-angle = {r0.half_angle_deg:g}°, "
-        f"outlet = {r0.outlet_m:g} m, density = {r0.density_kg_m3:g} kg/m³, particle diameter = "
-        + (f"{r0.particle_diameter_m:g} m" if r0.particle_diameter_m is not None else "not given"),
-        f"{'model':<10} {symbol:>14} {'kg/s' + per:>12} {'m³/s' if r0.geometry == 'cone' else 'm²/s':>12}"
-        + (f" {'error (RMS vs DEM)':>19}" if errors is not None else ""),
-    ]
-    reasons = {r.reason for r in results}
-    if len(results) > 1 and not any(r.applies for r in results) and len(reasons) == 1:
-        return "\n".join(lines + [str(reasons.pop())])
-    for r in results:
-        if r.applies:
-            error = None if errors is None else errors.get(r.model)
-            lines.append(f"{r.model:<10} {r.dimensionless_discharge:>14.4f} {r.mass_flow_rate_kg_s:>12.4g} "
-                         f"{r.volumetric_flow_rate_m3_s:>12.4g}" + ("" if errors is None else
-                                                                    f" {'no evidence':>19}" if error is None else
-                                                                    f" {100 * error:>17.1f} %"))
-        else:
-            lines.append(f"{r.model:<10} {'—':>14}  {r.reason}")
-    lines += [f"size term: {t}" for t in dict.fromkeys(r.size_term for r in results if r.model != "beverloo")]
-    caveats = dict.fromkeys(c for r in results for c in r.caveats)  # each once, in order
-    lines += [f"caveat: {c}" for c in caveats]
-    return "\n".join(lines)
-
-
 def format_recommendation(rec, unit: str) -> list[str]:
     """The recommended rate, its band and what it rests on (hopper.flow.recommend.Recommendation), as text lines."""
     if rec.model is None:
@@ -79,7 +48,7 @@ def discharge_command(geometry, phi, phi_w, half_angle, outlet, density, particl
     hopper's flow pattern, geometry and D/d, with its error band, the others beside it (docs/reference.md §4.9).
     Defaults are the glass beads of Nguyen et al.'s comparison (phi = 25°, phi_w = 15°) in a 20° cone.
     """
-    from hopper.flow.discharge import check_inputs, discharge, discharge_all
+    from hopper.flow.discharge import check_inputs, discharge, discharge_all, format_results
 
     kwargs = dict(geometry=geometry, phi=phi, phi_w=phi_w, half_angle=half_angle, outlet=outlet,
                   density=density, particle_diameter=particle_diameter, annulus_k=annulus_k)

@@ -50,46 +50,16 @@ def _design(geometry, phi, phi_w, half_angle, density, flow_function, flowabilit
     return outlet_design(phi, wall, half_angle, geometry, material, density, flow_pattern, bin_width, bin_height)
 
 
-def _text(d) -> str:
-    word = "diameter" if d.geometry == "cone" else "slot width"
-    wall = (f"φ_w = {d.wall_friction.angle:g}°" if d.wall_friction.angle is not None
-            else f"φ_w from {len(d.wall_friction.points)} points against σ1")
-    lines = [f"Outlet design, {d.geometry}, φ = {d.phi:g}°, {wall}, half-angle {d.half_angle:g}°, "
-             f"ρ_b = {d.density:g} kg/m³, {d.flow_pattern} flow"]
-    if d.flow_pattern == "mass":
-        lines.append(f"  flow factor ff = {d.flow_factor:.4g} (arching function H = {d.arching_function:.4g})")
-        if d.critical_point is not None:
-            cp = d.critical_point
-            lines += [f"  critical point: σ1 = {cp.consolidation_stress:.4g} kPa, σc = σ_crit = {cp.strength:.4g} kPa",
-                      f"  minimum outlet {word}: {d.min_outlet:.4g} m  (B_min = H σ_crit / (ρ_b g))"]
-        else:
-            lines.append(f"  minimum outlet {word}: none — {d.min_outlet_reason}")
-    else:
-        lines.append(f"  flow factor: {d.flow_factor_reason}")
-        if d.rathole_diameter is not None:
-            b = d.rathole_bounds
-            parts = [f"{name} {b[key]:.4g} m" for key, name in (("rathole_lower_bound", "lower bound"),
-                                                                  ("rathole_upper_bound", "upper bound")) if key in b]
-            lines.append(f"  critical rathole diameter: {d.rathole_diameter:.4g} m ({', '.join(parts)}; "
-                         f"G(φ) = {b['rathole_function']:.4g})")
-            lines.append(f"  bin {b['bin_width']:g} m × {b['bin_height']:g} m (given), Janssen's φ_w = "
-                         f"{b['rathole_phi_w']:.4g}°" + ("" if "rathole_consolidation_stress" not in b else
-                                                         f" at σ1 = {b['rathole_consolidation_stress']:.4g} kPa"))
-        else:
-            lines.append(f"  critical rathole diameter: none — {d.rathole_diameter_reason}")
-    lines += [f"  note: {c}" for c in d.caveats]
-    lines.append("  --json gives the method and the source of every equation (docs/reference.md §12)")
-    return "\n".join(lines)
-
-
 @main.command("outlet")
 @_design_options
 @opt.JSON
 def outlet(as_json: bool, **options) -> None:
     """Jenike's outlet design: flow factor, critical stress and minimum outlet against arching (mass flow), or the
     critical rathole diameter (funnel flow). Stresses in kPa."""
+    from hopper.outlet.design import format_design
+
     design = _design(**options)
-    emit(design.to_dict(), as_json, _text(design))
+    emit(design.to_dict(), as_json, format_design(design))
 
 
 @chart.command("design")
@@ -128,10 +98,11 @@ def chart_flow_function(output: str, as_json: bool, **options) -> None:
     from hopper.charts.design import flow_function_chart
     from hopper.charts.output import save_figure
     from hopper.cli.stress import wrote
+    from hopper.outlet.design import format_design
 
     design = _design(**options)
     info = save_figure(flow_function_chart(design), output)
-    emit({**info, **design.to_dict()}, as_json, f"{wrote(info)}\n{_text(design)}")
+    emit({**info, **design.to_dict()}, as_json, f"{wrote(info)}\n{format_design(design)}")
 
 
 @bench.command("outlet")

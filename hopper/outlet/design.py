@@ -306,3 +306,36 @@ def _funnel_design(common: dict, phi: float, geometry: str, flow_function: FlowF
                         rathole_bounds={**bounds, "rathole_function": G, "rathole_flow_factor": ff_p},
                         caveats=tuple(caveats + reasons))
 
+
+def format_design(d: OutletDesign) -> str:
+    """The design for people (its to_dict has every number and the source of each equation): what `hopper outlet`
+    prints."""
+    word = "diameter" if d.geometry == "cone" else "slot width"
+    wall = (f"φ_w = {d.wall_friction.angle:g}°" if d.wall_friction.angle is not None
+            else f"φ_w from {len(d.wall_friction.points)} points against σ1")
+    lines = [f"Outlet design, {d.geometry}, φ = {d.phi:g}°, {wall}, half-angle {d.half_angle:g}°, "
+             f"ρ_b = {d.density:g} kg/m³, {d.flow_pattern} flow"]
+    if d.flow_pattern == "mass":
+        lines.append(f"  flow factor ff = {d.flow_factor:.4g} (arching function H = {d.arching_function:.4g})")
+        if d.critical_point is not None:
+            cp = d.critical_point
+            lines += [f"  critical point: σ1 = {cp.consolidation_stress:.4g} kPa, σc = σ_crit = {cp.strength:.4g} kPa",
+                      f"  minimum outlet {word}: {d.min_outlet:.4g} m  (B_min = H σ_crit / (ρ_b g))"]
+        else:
+            lines.append(f"  minimum outlet {word}: none — {d.min_outlet_reason}")
+    else:
+        lines.append(f"  flow factor: {d.flow_factor_reason}")
+        if d.rathole_diameter is not None:
+            b = d.rathole_bounds
+            parts = [f"{name} {b[key]:.4g} m" for key, name in (("rathole_lower_bound", "lower bound"),
+                                                                  ("rathole_upper_bound", "upper bound")) if key in b]
+            lines.append(f"  critical rathole diameter: {d.rathole_diameter:.4g} m ({', '.join(parts)}; "
+                         f"G(φ) = {b['rathole_function']:.4g})")
+            lines.append(f"  bin {b['bin_width']:g} m × {b['bin_height']:g} m (given), Janssen's φ_w = "
+                         f"{b['rathole_phi_w']:.4g}°" + ("" if "rathole_consolidation_stress" not in b else
+                                                         f" at σ1 = {b['rathole_consolidation_stress']:.4g} kPa"))
+        else:
+            lines.append(f"  critical rathole diameter: none — {d.rathole_diameter_reason}")
+    lines += [f"  note: {c}" for c in d.caveats]
+    lines.append("  --json gives the method and the source of every equation (docs/reference.md §12)")
+    return "\n".join(lines)
