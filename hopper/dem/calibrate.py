@@ -60,7 +60,7 @@ import time
 from typing import Callable
 
 from hopper.dem.budget import MAX_PARTICLE_STEPS, check_fits_memory, particle_bytes
-from hopper.dem.calibration_cells import closing_strain, compaction_limit, measure_phi, measure_phi_w
+from hopper.dem.calibration_cells import compaction_limit, compaction_strain, measure_phi, measure_phi_w
 from hopper.dem.calibration_maps import (contact_overlap, pressure_for_stiffness, scene_stress, stiffness_number,
                                          time_step, weighted_mean)
 from hopper.dem.calibration_protocol import PRESHEAR_INERTIAL_NUMBER, Protocol, check_protocol, quick_bias
@@ -122,8 +122,8 @@ def planned_work(scene: Scene, protocol: Protocol, pressure: float, dt: float) -
     (`particle_steps`, each cell's particles × its steps)."""
     bulk, wall = _shear_steps(scene, protocol, pressure, dt)
     tg = scene.diameter * math.sqrt(scene.density / pressure)
-    compact_bulk = compaction_limit(closing_strain(scene.dim, True), tg, dt)
-    compact_wall = compaction_limit(closing_strain(scene.dim, False), tg, dt) if protocol.wall else 0.0
+    compact_bulk = compaction_limit(compaction_strain(scene.dim, True), tg, dt)
+    compact_wall = compaction_limit(compaction_strain(scene.dim, False), tg, dt) if protocol.wall else 0.0
     n_wall = protocol.wall_count(scene.dim) if protocol.wall else 0
     return {"steps": bulk + wall, "compaction_steps": compact_bulk + compact_wall,
             "particle_steps": protocol.bulk_count(scene.dim) * (bulk + compact_bulk) + n_wall * (wall + compact_wall)}

@@ -19,30 +19,21 @@ from hopper.errors import InvalidInput, SolverFailure
 
 #: compaction closes the cell at most at this strain rate, as an inertial number
 COMPACTION_INERTIAL_NUMBER = 1.0e-2
-
 #: the normal-stress servo relaxes a stress error over this many binary collision times
 SERVO_COLLISIONS = 10.0
-
 #: particles are placed at random at this solid fraction before compaction
 INITIAL_SOLID_FRACTION = {2: 0.4, 3: 0.25}
-
 #: expected jammed solid fraction (only to size the cells)
 DENSE_SOLID_FRACTION = {2: 0.8, 3: 0.6}
-
 #: wall cell: layer depth (mean diameters) and plate depth (largest diameters)
 WALL_LAYER_DEPTH = {2: 8.0, 3: 6.0}
-
 PLATE_DEPTH = 1.0
-
 #: the compaction has settled when the controlled stress is within this fraction of the target ...
 SETTLED_STRESS = 0.05
-
 #: ... and the kinetic (momentum-flux) part of the pressure below this fraction of the target
 SETTLED_KINETIC = 1.0e-3
-
 #: the compaction may take at most this many times the steps of closing the cell at the capped rate
 COMPACTION_STEPS_FACTOR = 20.0
-
 #: chunk of steps between checks during compaction
 CHUNK = 1000
 
@@ -140,7 +131,7 @@ def bulk_cell(scene: Scene, n: int, pressure: float, dt: float,
     kappa = stiffness_number(law, dim, d, pressure)
     gain, cap = _servo(kappa, scene.collision_time()["t_c"], COMPACTION_INERTIAL_NUMBER / tg)
     counter = _Progress(progress, "compacting the shear cell")
-    _compact(cell, S.ISOTROPIC, pressure, gain, cap, int(compaction_limit(closing_strain(dim, True), tg, dt)),
+    _compact(cell, S.ISOTROPIC, pressure, gain, cap, int(compaction_limit(compaction_strain(dim, True), tg, dt)),
              counter, "shear cell")
     cell.set_servo(S.AXIAL, pressure, gain, cap)
     return cell, {"gain": gain, "cap": cap, "tg": tg, "steps": counter.steps, "pressure": pressure}
@@ -228,7 +219,7 @@ def wall_cell(scene: Scene, n: int, load: float, pressure: float, dt: float,
     # the servo strains the whole layer affinely, so its response is that of the bulk cell
     gain, cap = _servo(kappa, scene.collision_time()["t_c"], COMPACTION_INERTIAL_NUMBER / tg)
     counter = _Progress(progress, "compacting the wall cell")
-    _compact(cell, S.AXIAL, load, gain, cap, int(compaction_limit(closing_strain(dim, False), tg, dt)), counter,
+    _compact(cell, S.AXIAL, load, gain, cap, int(compaction_limit(compaction_strain(dim, False), tg, dt)), counter,
              "wall cell")
     return cell, {"gain": gain, "cap": cap, "tg": tg, "steps": counter.steps, "pressure": pressure}
 
@@ -290,7 +281,7 @@ def measure_phi_w(scene: Scene, protocol: Protocol, pressure: float, dt: float,
     return wall, servo["steps"] + counter.steps
 
 
-def closing_strain(dim: int, bulk: bool) -> float:
+def compaction_strain(dim: int, bulk: bool) -> float:
     """The logarithmic strain that closes a cell from INITIAL_SOLID_FRACTION to DENSE_SOLID_FRACTION: the bulk cell
     shrinks along every axis (ln(L_0/L) = ln(ν_dense/ν_0)/dim), the wall cell along its height only."""
     strain = math.log(DENSE_SOLID_FRACTION[dim] / INITIAL_SOLID_FRACTION[dim])

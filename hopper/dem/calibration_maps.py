@@ -106,7 +106,6 @@ def time_step(scene: Scene, pressure: float) -> float:
 
 #: the wall yield locus misses the origin only where its intercept exceeds this many of its own standard errors
 INTERCEPT_SIGNIFICANCE = 2.0
-
 #: the resolution (deg) φ_w is reported to (`hopper dem calibrate` prints two decimals): an intercept that moves φ_w
 #: at the smallest load by less than this does not matter to any answer [D, a convention]
 PHI_W_RESOLUTION = 0.01

@@ -13,10 +13,8 @@ from hopper.errors import InvalidInput
 #: the largest inertial number of a quasi-static measurement (GDR MiDi 2004, Eur. Phys. J. E 14, 341, §3.2: μ_eff
 #: "remains approximately shear rate independent in the quasi-static regime (I < 10⁻³)" [S-exc])
 MAX_INERTIAL_NUMBER = 1.0e-3
-
 #: the second rate is this fraction of the first
 SLOW_FACTOR = 0.5
-
 #: the cell is first sheared at this inertial number to reach a steady state cheaply
 PRESHEAR_INERTIAL_NUMBER = 1.0e-2
 
@@ -70,7 +68,6 @@ QUICK = Protocol(particles=None, wall_particles=None, preshear_strain=0.6, trans
                  blocks=3, run_in_slide=2.0, transient_slide=0.1, slide=0.3, wall_blocks=3, quick=True)
 
 QUICK_PARTICLES = {2: 300, 3: 250}
-
 QUICK_WALL_PARTICLES = {2: 150, 3: 300}
 
 
@@ -88,7 +85,6 @@ REPEATABILITY_MATERIAL = ("the spheres of examples/crosscheck-cone.toml (μ* 0.4
 #: --quick's bias on φ (deg): the mean φ of the quick protocol minus that of the full one over the same fill seeds
 #: (scene.seed), and its standard error
 QUICK_PHI_BIAS = {3: (0.79, 0.54)}
-
 #: the spread of φ (deg) over fill seeds, per protocol: the sample standard deviation, and the seeds it is of
 PHI_SEED_SPREAD = {3: {"full": (0.61, 6), "quick": (1.17, 6)}}
 

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 from hopper.dem.calibration_protocol import Protocol, quick_bias, seed_spread
 from hopper.dem.contact import ContactLaw
 
+
 @dataclass(frozen=True)
 class RateResult:
     """The steady state at one shear rate: φ (deg) and the stress state, from `blocks` blocks of equal strain."""

@@ -18,22 +18,16 @@ from hopper.validation import text
 
 #: standard acceleration of gravity, m/s² (3rd CGPM, 1901)
 STANDARD_GRAVITY = 9.80665
-
 #: largest integer a scene may hold (TOML's own limit)
 MAX_INT = 2**63 - 1
-
 #: the kernels keep a particle's nearby walls in a 64-bit mask (63 walls)
 MAX_WALLS = 63
-
 #: ... less the hopper's own (at most 5; 7 in a 3D wedge with walled depth, which leaves 56)
 MAX_EXTRA_WALLS = 58
-
 #: hopper.geometry: the DEM's vocabulary is the design's (hopper.scene): plane flow is a "wedge"
 GEOMETRIES = ("cone", "wedge")
-
 #: hopper.depth_boundary of a 3D wedge
 DEPTH_BOUNDARIES = ("periodic", "walls")
-
 #: run.dashpot_velocity: the velocity the dashpots and the contact histories see (hopper.dem.integrate.advance)
 DASHPOT_VELOCITIES = ("predicted", "half_step")
 
@@ -55,7 +49,6 @@ _KEYS = {
 _KEYS["wall_contact"] = _KEYS["contact"]
 
 _WALL_KEYS = {"type", "a", "b", "point", "normal", "name"}
-
 _REQUIRED = {"scene": {"dimension"}, "particles": {"count", "diameter", "density"},
              "contact": {"stiffness", "friction"}, "hopper": {"half_angle", "outlet"}}
 
