@@ -211,7 +211,9 @@ def crosscheck(scene_file: str, half_angles: str, outlets: str | None, jobs: int
 
     DEM points are DEM results, not measurements. Exit status: 0 done; 2 bad input; 130 interrupted (rerun the same
     command to resume: finished points are kept, running ones resume from their checkpoints)."""
+    from hopper.charts.crosscheck import save_sweep_charts
     from hopper.cli import progress
+    from hopper.cli.calibrate import calibrate_with_progress
     from hopper.crosscheck.outlets import run_outlet_sweep
     from hopper.crosscheck.sweep import run_sweep
     from hopper.tables import parse_list
@@ -223,9 +225,10 @@ def crosscheck(scene_file: str, half_angles: str, outlets: str | None, jobs: int
     if jobs is None:  # a LAMMPS point takes --np cores
         jobs = max(1, (os.cpu_count() or 1) // engines.ranks)
     common = dict(jobs=jobs, quick=quick, calibration_file=calibration_file, progress=shown.say,
-                  calibrator=shown.calibrate, on_point=shown.point, seeds=seeds, scheduler=scheduler, engines=engines)
+                  calibrator=lambda scene, protocol: calibrate_with_progress(scene, protocol, as_json),
+                  on_point=shown.point, seeds=seeds, scheduler=scheduler, engines=engines)
     try:
-        summary = (run_sweep(scene_file, angles, output, **common) if ratios is None
+        summary = (run_sweep(scene_file, angles, output, charts=save_sweep_charts, **common) if ratios is None
                    else run_outlet_sweep(scene_file, angles, ratios, output, **common))
     except KeyboardInterrupt:
         shown.close()

@@ -59,7 +59,7 @@ def test_each_point_is_handed_the_engine_its_size_takes(tmp_path, monkeypatch):
                                             0.8).count for t in (15.0, 35.0)}
     choice = EngineChoice("auto", 2, (counts[15.0] + counts[35.0]) // 2)
     summary = sweep.run_sweep(str(EXAMPLES / "crosscheck-wedge.toml"), [15.0, 35.0], str(tmp_path / "out"), jobs=1,
-                              quick=True, calibration_file=CALIBRATION, charts=False, engines=choice)
+                              quick=True, calibration_file=CALIBRATION, engines=choice)
     assert calls[15.0][1:] == ("hopper", 1) and calls[35.0][1:] == ("lammps", 2)
     assert summary["engine"] == choice.describe()
 
