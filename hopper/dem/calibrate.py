@@ -599,7 +599,7 @@ def bulk_cell(scene: Scene, n: int, pressure: float, dt: float,
                                    np.array([(scene.seed * 0x9E3779B97F4A7C15 + 7) % 2**64], np.uint64))
     if placed < n:
         raise SolverFailure(f"random placement of {n} particles in the shear cell failed after {placed}")
-    cell = S.ShearCell(dim, x, rad, rho, law, scene.wall_law, dt, skin, box, le=True)
+    cell = S.ShearCell.of_scene(scene, x, rad, dt, box, le=True)
     tg = d * math.sqrt(rho / pressure)  # the inertial time: I = γ̇ tg
     kappa = stiffness_number(law, dim, d, pressure)
     gain, cap = _servo(kappa, scene.collision_time()["t_c"], COMPACTION_INERTIAL_NUMBER / tg)
@@ -684,7 +684,7 @@ def wall_cell(scene: Scene, n: int, load: float, pressure: float, dt: float,
                                    np.array([((scene.seed + 1) * 0x9E3779B97F4A7C15 + 7) % 2**64], np.uint64))
     if placed < n:
         raise SolverFailure(f"random placement of {n} particles in the wall cell failed after {placed}")
-    cell = S.ShearCell(dim, x, rad, rho, law, scene.wall_law, dt, skin, box, le=False)
+    cell = S.ShearCell.of_scene(scene, x, rad, dt, box, le=False)
     cell.c[S.PISTON] = 1.0
     cell.refresh()
     tg = d * math.sqrt(rho / pressure)

@@ -395,7 +395,7 @@ def _wall_contacts(first, x, v, w, f, tq, rad, mass, wmask, wslot, wph, wfree, w
 
 
 @nb.njit(cache=True, inline="always")
-def _kick(i, v, w, f, tq, a, b):
+def kick(i, v, w, f, tq, a, b):
     """Half a velocity-Verlet kick of particle i: v += a F, ω += b T with a = dt/(2 m), b = dt/(2 I)."""
     v[i, 0] += a * f[i, 0]
     v[i, 1] += a * f[i, 1]
@@ -403,6 +403,33 @@ def _kick(i, v, w, f, tq, a, b):
     w[i, 0] += b * tq[i, 0]
     w[i, 1] += b * tq[i, 1]
     w[i, 2] += b * tq[i, 2]
+
+
+@nb.njit(cache=True, inline="always")
+def kick_and_predict(i, v, w, vp, wp, f, tq, a, b, predict):
+    """The first half kick of particle i (kick, a = dt/(2 m), b = dt/(2 I)) and the velocities vp, wp its contacts
+    see at t + dt: the prediction v(t) + dt F(t)/m, ω(t) + dt T(t)/I (predict True), or the half-step velocity
+    v(t + dt/2), ω(t + dt/2), as LAMMPS `fix nve/sphere` (run.dashpot_velocity = "half_step")."""
+    kick(i, v, w, f, tq, a, b)
+    if predict:
+        vp[i, 0] = v[i, 0] + a * f[i, 0]
+        vp[i, 1] = v[i, 1] + a * f[i, 1]
+        vp[i, 2] = v[i, 2] + a * f[i, 2]
+        wp[i, 0] = w[i, 0] + b * tq[i, 0]
+        wp[i, 1] = w[i, 1] + b * tq[i, 1]
+        wp[i, 2] = w[i, 2] + b * tq[i, 2]
+    else:
+        for c in range(3):
+            vp[i, c] = v[i, c]
+            wp[i, c] = w[i, c]
+
+
+@nb.njit(cache=True, inline="always")
+def drift(i, x, v, dt):
+    """The velocity-Verlet drift of particle i: x += dt v(t + dt/2)."""
+    x[i, 0] += dt * v[i, 0]
+    x[i, 1] += dt * v[i, 1]
+    x[i, 2] += dt * v[i, 2]
 
 
 @nb.njit(cache=True, fastmath=True)
@@ -437,24 +464,9 @@ def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active
         for i in range(n):
             if active[i] != 1:
                 continue
-            a = inv_mass[i] * hdt
-            b = inv_inertia[i] * hdt
-            _kick(i, v, w, f, tq, a, b)
-            if predict:
-                vp[i, 0] = v[i, 0] + a * f[i, 0]
-                vp[i, 1] = v[i, 1] + a * f[i, 1]
-                vp[i, 2] = v[i, 2] + a * f[i, 2]
-                wp[i, 0] = w[i, 0] + b * tq[i, 0]
-                wp[i, 1] = w[i, 1] + b * tq[i, 1]
-                wp[i, 2] = w[i, 2] + b * tq[i, 2]
-            else:  # the half-step velocity, as LAMMPS
-                for c in range(3):
-                    vp[i, c] = v[i, c]
-                    wp[i, c] = w[i, c]
+            kick_and_predict(i, v, w, vp, wp, f, tq, inv_mass[i] * hdt, inv_inertia[i] * hdt, predict)
             h_old = x[i, ax]
-            x[i, 0] += dt * v[i, 0]
-            x[i, 1] += dt * v[i, 1]
-            x[i, 2] += dt * v[i, 2]
+            drift(i, x, v, dt)
             if periodic:  # back into the box, the list's reference with it (the displacement is unchanged)
                 shift = wrap(x[i, 1], g)
                 x[i, 1] -= shift
@@ -502,7 +514,7 @@ def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active
         for i in range(n):
             if active[i] != 1:
                 continue
-            _kick(i, v, w, f, tq, inv_mass[i] * hdt, inv_inertia[i] * hdt)
+            kick(i, v, w, f, tq, inv_mass[i] * hdt, inv_inertia[i] * hdt)
         cnt[STEP] += 1
         cnt[PSTEPS] += cnt[NACTIVE]
         done += 1

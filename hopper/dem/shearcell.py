@@ -3,8 +3,9 @@
 Two cells share one compiled kernel. Every contact is hopper.dem.contact.contact_force (normal, tangential and
 rolling, from the scene's packed law; the tangential force of a pair acts on the lever R, or R − δ/2 with
 torque_arm "contact_point", and of a wall contact on R, as in hopper.dem.integrate) and the
-integration is that of hopper.dem.integrate (velocity Verlet; the dashpots and the histories see the predicted
-velocity v(t) + dt F(t)/m, docs/reference.md §11.2), so that a material is sheared with the law of its scene:
+integration is that of hopper.dem.integrate, by its own step functions (velocity Verlet; the dashpots and the
+histories see the predicted velocity v(t) + dt F(t)/m, or with run.dashpot_velocity = "half_step" the half-step
+velocity, docs/reference.md §11.2), so that a material is sheared with the law and the integrator of its scene:
 
 * **bulk** (`le = True`): a box periodic in x (and z in 3D) and, through Lees–Edwards images, in y. The image of the
   box above is displaced by `offset` in x and moves at U = γ̇ L_y (Lees & Edwards 1972): a particle leaving through
@@ -47,12 +48,12 @@ import numpy as np
 
 from hopper.dem.contact import ARM, MUR, contact_force
 from hopper.dem.history import NO_ROW, carry_rows, empty_pool, grow, release, release_all, row_width
-from hopper.dem.integrate import uniform
+from hopper.dem.integrate import drift, kick, kick_and_predict, uniform
 
 # c (float64): the cell's parameters and state
 (LX, LY, LZ, OFFSET, RATE, DT, SKIN, DIM, LE, MODE, TARGET, GAIN, RATE_MAX, PLATE_VX, PISTON, SINCE, RCUT,
- MEASURE, BUILDS) = range(19)
-C_SIZE = 19
+ MEASURE, BUILDS, HALF_STEP) = range(20)
+C_SIZE = 20
 #: servo modes
 OFF, AXIAL, ISOTROPIC = 0, 1, 2
 #: below this fraction of the target stress the servo closes the cell at its largest rate (a convention)
@@ -474,13 +475,15 @@ def _servo_stress(c, inst):
 @nb.njit(cache=True, fastmath=True)
 def advance(x, v, w, vp, wp, f, tq, u, rad, mass, inv_mass, inv_inertia, kind, nb_start, nb_j, nb_slot, ph, pfree,
             wslot, wph, wfree, nfree, pp, pw, pl, c, inst, acc, nsteps):
-    """Advance nsteps velocity-Verlet steps (as hopper.dem.integrate.advance). Returns the neighbour arrays and the
+    """Advance nsteps velocity-Verlet steps with the hopper's step functions (hopper.dem.integrate.kick_and_predict,
+    drift and kick: the contacts see the predicted velocity, or with c[HALF_STEP] the half-step one). Returns the neighbour arrays and the
     pair pool (nb_start, nb_j, nb_slot, ph, pfree): new arrays after a rebuild or a growth."""
     n = x.shape[0]
     dt = c[DT]
     hdt = 0.5 * dt
     dim3 = c[DIM] == 3.0
     le = c[LE] != 0.0
+    predict = c[HALF_STEP] == 0.0
     for _ in range(nsteps):
         rate = c[RATE]
         h = 0.5 * c[LY]
@@ -494,19 +497,11 @@ def advance(x, v, w, vp, wp, f, tq, u, rad, mass, inv_mass, inv_inertia, kind, n
                     vp[i, a] = v[i, a]
                     wp[i, a] = 0.0
             else:
-                a_ = inv_mass[i] * hdt
-                b_ = inv_inertia[i] * hdt
-                for a in range(3):
-                    v[i, a] += a_ * f[i, a]
-                    w[i, a] += b_ * tq[i, a]
-                    vp[i, a] = v[i, a] + a_ * f[i, a]
-                    wp[i, a] = w[i, a] + b_ * tq[i, a]
+                kick_and_predict(i, v, w, vp, wp, f, tq, inv_mass[i] * hdt, inv_inertia[i] * hdt, predict)
                 u[i, 0] += dt * (v[i, 0] - rate * (x[i, 1] - h))
                 u[i, 1] += dt * v[i, 1]
                 u[i, 2] += dt * v[i, 2]
-                x[i, 0] += dt * v[i, 0]
-                x[i, 1] += dt * v[i, 1]
-                x[i, 2] += dt * v[i, 2]
+                drift(i, x, v, dt)
             d2 = u[i, 0] * u[i, 0] + u[i, 1] * u[i, 1] + u[i, 2] * u[i, 2]
             if d2 > maxu2:
                 maxu2 = d2
@@ -581,11 +576,7 @@ def advance(x, v, w, vp, wp, f, tq, u, rad, mass, inv_mass, inv_inertia, kind, n
                 v[i, 1] = 0.0
                 v[i, 2] = 0.0
                 continue
-            a_ = inv_mass[i] * hdt
-            b_ = inv_inertia[i] * hdt
-            for a in range(3):
-                v[i, a] += a_ * f[i, a]
-                w[i, a] += b_ * tq[i, a]
+            kick(i, v, w, f, tq, inv_mass[i] * hdt, inv_inertia[i] * hdt)
         _kinetic(x, v, mass, kind, c, inst)
         if c[MEASURE] != 0.0:
             acc[SAMPLES] += 1.0
@@ -600,11 +591,12 @@ class ShearCell:
 
     dim 2 (discs, per unit depth) or 3 (spheres); radii and density give the masses (hopper.dem.system);
     box = (L_x, L_y, L_z) (L_z ignored in 2D); le: Lees–Edwards bulk cell, else the wall cell (bottom wall at y = 0,
-    piston at y = L_y). The piston is frictionless and otherwise has the particle law.
+    piston at y = L_y). The piston is frictionless and otherwise has the particle law. half_step: the dashpots and
+    histories see the half-step velocity (run.dashpot_velocity = "half_step", LAMMPS) instead of the prediction.
     """
 
     def __init__(self, dim: int, positions: np.ndarray, radii: np.ndarray, density: float, particle_law,
-                 wall_law, dt: float, skin: float, box, le: bool):
+                 wall_law, dt: float, skin: float, box, le: bool, half_step: bool = False):
         import dataclasses
 
         from hopper.dem.system import INERTIA_FACTOR, particle_mass
@@ -619,6 +611,7 @@ class ShearCell:
         c[SKIN] = skin
         c[DIM] = dim
         c[LE] = 1.0 if le else 0.0
+        c[HALF_STEP] = 1.0 if half_step else 0.0
         c[RCUT] = 2.0 * float(rad.max()) + skin
         piston_law = dataclasses.replace(particle_law, friction=0.0)
         width = row_width(particle_law.packed()[MUR] > 0.0 or wall_law.packed()[MUR] > 0.0)
@@ -635,6 +628,13 @@ class ShearCell:
             acc=np.zeros(ACC_SIZE))
         self.particle_volume = float(np.sum(np.pi * rad**2 if dim == 2 else 4.0 / 3.0 * np.pi * rad**3))
         self.refresh()
+
+    @classmethod
+    def of_scene(cls, scene, positions: np.ndarray, radii: np.ndarray, dt: float, box, le: bool) -> "ShearCell":
+        """A cell of the scene's material (hopper.dem.scene.Scene: dimension, density, [contact], [wall_contact],
+        run.skin) stepped with the scene's integrator (run.dashpot_velocity)."""
+        return cls(scene.dim, positions, radii, scene.density, scene.particle_law, scene.wall_law, dt,
+                   scene.run["skin"], box, le, half_step=scene.run["dashpot_velocity"] == "half_step")
 
     _ORDER = ("x", "v", "w", "vp", "wp", "f", "tq", "u", "rad", "mass", "inv_mass", "inv_inertia", "kind",
               "nb_start", "nb_j", "nb_slot", "ph", "pfree", "wslot", "wph", "wfree", "nfree", "pp", "pw", "pl", "c",

@@ -4,14 +4,18 @@ through the top re-enters at the bottom with v_x − U, and a pair seen through 
 same pair inside the box in the same affine flow (Lees & Edwards 1972), and a sheared packing carries the same shear
 stress across the boundary as across any plane inside. Small systems built directly, reduced units
 (tests/dem/conftest.py); the calibration's sheared packings are tested in tests/dem/test_calibrate.py."""
+import copy
+
 import numpy as np
 import pytest
 
 from hopper.dem import calibrate as C
 from hopper.dem import shearcell as S
+from hopper.dem.scene import scene_from_dict
+from hopper.dem.system import System
 
 from .conftest import DENSITY, law, pair_dt
-from .test_calibrate import compacted, scene
+from .test_calibrate import SCENE, compacted, scene
 
 BOX = (10.0, 10.0, 1.0)
 RATE = 0.1  # γ̇: U = γ̇ L_y = 1.0
@@ -137,3 +141,42 @@ def test_a_sheared_packing_carries_a_uniform_shear_stress_across_the_boundary_an
     for y_mean, y_error in zip(mean, error):
         assert abs(y_mean - overall) < 3 * y_error and abs(y_mean / overall - 1) < 0.04, (mean, error)
     assert overall == pytest.approx(np.mean(virial), rel=0.03)
+
+
+def _pair_run(dashpot_velocity: str, steps: int = 60):
+    """Two discs of the test scene (hopper.dem.scene) colliding obliquely, spinning, in free space: stepped by the
+    scene's shear cell (at rest, far from its boundaries) and by the hopper's System with the same integrator
+    option. Returns (cell, system) after `steps` steps, through the collision."""
+    data = copy.deepcopy(SCENE)
+    data["run"]["dashpot_velocity"] = dashpot_velocity
+    sc = scene_from_dict(data)
+    x = np.array([[9.5, 10.0, 0.0], [10.42, 10.26, 0.0]])
+    v = np.array([[0.4, 0.1, 0.0], [-0.4, -0.05, 0.0]])
+    rad = np.array([0.5, 0.45])
+    dt = pair_dt(2, sc.particle_law)
+    cell = S.ShearCell.of_scene(sc, x, rad, dt, (20.0, 20.0, 1.0), le=True)
+    cell.a["v"][:] = v
+    cell.a["w"][:, 2] = (3.0, -1.0)
+    cell.refresh()
+    hopper = System.create(2, x, rad, sc.density, [], sc.particle_law, sc.wall_law, dt, np.zeros(3), [-1.0] * 3,
+                           [21.0] * 3, sc.run["skin"], velocities=v,
+                           half_step=sc.run["dashpot_velocity"] == "half_step")
+    hopper.arrays["w"][:, 2] = (3.0, -1.0)
+    hopper.refresh()
+    cell.advance(steps)
+    hopper.advance(steps)
+    return cell, hopper
+
+
+@pytest.mark.parametrize("dashpot_velocity", ["predicted", "half_step"])
+def test_the_shear_cell_steps_with_the_integrator_of_its_scene(dashpot_velocity):
+    """The shear cell of a scene is stepped as the hopper steps that scene: with run.dashpot_velocity = "half_step"
+    (LAMMPS's convention) the dashpots and histories see the half-step velocity in both, by default the predicted
+    one. Through a collision the two conventions part by far more than the two engines do (the collision's
+    velocities differ at O(dt), the engines at rounding)."""
+    cell, hopper = _pair_run(dashpot_velocity)
+    other, _ = _pair_run("half_step" if dashpot_velocity == "predicted" else "predicted")
+    scale = np.abs(hopper.arrays["v"]).max()
+    for k in ("x", "v", "w"):
+        assert cell.a[k] == pytest.approx(hopper.arrays[k], rel=1e-12, abs=1e-12 * scale)
+    assert np.abs(other.a["v"] - cell.a["v"]).max() > 1e-6 * scale
