@@ -17,7 +17,8 @@ import math
 import numba as nb
 import numpy as np
 
-from hopper.dem.cells import PERIOD_Y, _cell_index, bin_particles, build_neighbours, minimum_image, stencil_rows, wrap
+from hopper.dem.cells import (N_CELLS, PERIOD_Y, SHIFT_VX, _cell_index, bin_particles, build_neighbours, image,
+                               periodic, stencil, wrap)
 from hopper.dem.contact import (AN, AR, ARM, AT, BN, BR, BT, FABS, HERTZ, KN, KR, KT, MU, MUR, ONSET, ROTATE,
                                 pair_force, rolling_torque)
 from hopper.dem.history import NO_ROW, carry_rows, grow, release, release_all
@@ -34,6 +35,12 @@ CNT_SIZE = 9
 # tally (float64): outlet crossings (net downward) and removals
 CROSSED_MASS, CROSSED_COUNT, REMOVED_MASS, REMOVED_COUNT = range(4)
 TALLY_SIZE = 4
+#: virial (float64, pair_forces): Σ f_a l_b over the contacts (9 slots, row-major) and their number
+VIRIAL_SIZE = 10
+#: the mass of a frozen particle (hopper.dem.cells.FROZEN, the shear cell's plate): 2^200, so that with any
+#: partner mass m ≪ 2^147 the reduced mass m·2^200/(m + 2^200) is m exactly (m + 2^200 rounds to 2^200, and the
+#: product and quotient by a power of two are exact): a rigid body of infinite mass
+RIGID_MASS = 2.0**200
 
 PARK = 1.0e6  # where removed particles wait, far from everything (length units of the scene)
 INSERT_TRIES = 20  # random positions tried per waiting particle and insertion round
@@ -72,28 +79,26 @@ def _free(g, x, rad, active, walls, start, order, px, py, pz, r, placed, nplaced
             d, nx, ny, nz = wall_distance(walls[q], px, py, pz)
             if d < r:
                 return False
-    nx = int(g[4])
-    ny = int(g[5])
-    nz = int(g[6])
+    nx = int(g[N_CELLS])
+    ny = int(g[N_CELLS + 1])
+    nz = int(g[N_CELLS + 2])
     cx, cy, cz = _cell_index(g, px, py, pz)
-    b0, b1 = stencil_rows(g, cy)
-    for cc in range(max(cz - 1, 0), min(cz + 2, nz)):
+    a0, a1 = stencil(g, cx, 0)
+    b0, b1 = stencil(g, cy, 1)
+    d0, d1 = stencil(g, cz, 2)
+    for cc in range(d0, d1):
         for row in range(b0, b1):
-            for ca in range(max(cx - 1, 0), min(cx + 2, nx)):
-                c = (cc * ny + row % ny) * nx + ca
+            for ca in range(a0, a1):
+                c = ((cc % nz) * ny + row % ny) * nx + ca % nx
                 for p in range(start[c], start[c + 1]):
                     j = order[p]
-                    dx = x[j, 0] - px
-                    dy, _ = minimum_image(x[j, 1] - py, g)
-                    dz = x[j, 2] - pz
+                    dx, dy, dz, _ = image(x[j, 0] - px, x[j, 1] - py, x[j, 2] - pz, g)
                     s = r + rad[j]
                     if dx * dx + dy * dy + dz * dz < s * s:
                         return False
     for k in range(nplaced):
         j = placed[k]
-        dx = x[j, 0] - px
-        dy, _ = minimum_image(x[j, 1] - py, g)
-        dz = x[j, 2] - pz
+        dx, dy, dz, _ = image(x[j, 0] - px, x[j, 1] - py, x[j, 2] - pz, g)
         s = r + rad[j]
         if dx * dx + dy * dy + dz * dz < s * s:
             return False
@@ -185,10 +190,8 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_slot, p
         tq[i, 0] = 0.0
         tq[i, 1] = 0.0
         tq[i, 2] = 0.0
-    i = _pair_contacts(0, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, g, cnt)
-    while i < n:
-        ph, pfree, cnt[PAIR_FREE] = grow(ph, pfree, cnt[PAIR_FREE])
-        i = _pair_contacts(i, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, g, cnt)
+    ph, pfree = pair_forces(x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, g, cnt,
+                            np.zeros(0))
     i = _wall_contacts(0, x, v, w, f, tq, rad, mass, wmask, wslot, wph, wfree, walls, pw, sim, cnt)
     while i < n:
         wph, wfree, cnt[WALL_FREE] = grow(wph, wfree, cnt[WALL_FREE])
@@ -197,9 +200,27 @@ def compute_forces(x, v, w, f, tq, rad, mass, active, nb_start, nb_j, nb_slot, p
 
 
 @nb.njit(cache=True, fastmath=True)
-def _pair_contacts(first, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, g, cnt):
-    """The particle–particle contacts of particles first, first + 1, ... (forces and torques added to f, tq), the
-    separations taken to the nearest image of the grid `g`'s period.
+def pair_forces(x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, g, cnt, virial):
+    """The particle–particle contact forces and torques of the neighbour list, added to f, tq (the hopper's and
+    the shear cell's, hopper.dem.shearcell: one contact loop for both). A contact that closes takes a row of the
+    pair pool (ph, pfree, cnt[PAIR_FREE]), one that opens gives it back; returns the pool (ph, pfree), new arrays
+    if it had to grow. With a `virial` of VIRIAL_SIZE slots (else of none) the contacts' Σ f_a l_b (row-major,
+    f the force on i, l = x_i − x_j through the nearest image) and their number are added to it."""
+    n = x.shape[0]
+    i = _pair_contacts(0, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, g, cnt, virial)
+    while i < n:
+        ph, pfree, cnt[PAIR_FREE] = grow(ph, pfree, cnt[PAIR_FREE])
+        i = _pair_contacts(i, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, g, cnt,
+                           virial)
+    return ph, pfree
+
+
+@nb.njit(cache=True, fastmath=True)
+def _pair_contacts(first, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, g, cnt, virial):
+    """The particle–particle contacts of particles first, first + 1, ... (forces and torques added to f, tq; the
+    virial as pair_forces), the separations taken to the nearest image of the grid `g` (hopper.dem.cells.image),
+    the relative velocity across a sheared (Lees–Edwards) y boundary corrected by −k SHIFT_VX along x. A frozen
+    particle (the shear cell's plate) has a mass of RIGID_MASS, so that the reduced mass m* is its free partner's.
     Returns n when done, or the particle before which it stopped because its pool might run out."""
     n = x.shape[0]
     dt = sim[DT]
@@ -208,7 +229,9 @@ def _pair_contacts(first, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph
     nfree = cnt[PAIR_FREE]
     half_overlap = 0.5 * pp[ARM]  # torque_arm "contact_point": lever R − δ/2
     need_reff = mur > 0.0
-    periodic = g[PERIOD_Y] > 0.0
+    images = periodic(g)
+    shear_vx = g[SHIFT_VX]
+    tally = virial.shape[0] > 0
     for i in range(first, n):
         k0 = nb_start[i]
         k1 = nb_start[i + 1]
@@ -241,9 +264,10 @@ def _pair_contacts(first, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph
             j = nb_j[k]
             dx = xi - x[j, 0]
             dy = yi - x[j, 1]
-            if periodic:
-                dy, _ = minimum_image(dy, g)
             dz = zi - x[j, 2]
+            periods = 0.0
+            if images:
+                dx, dy, dz, periods = image(dx, dy, dz, g)
             r2 = dx * dx + dy * dy + dz * dz
             rj = rad[j]
             rs = ri + rj
@@ -278,9 +302,22 @@ def _pair_contacts(first, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph
             vrx = vxi - v[j, 0] + (ny * sz - nz * sy)
             vry = vyi - v[j, 1] + (nz * sx - nx * sz)
             vrz = vzi - v[j, 2] + (nx * sy - ny * sx)
+            if images:  # the partner's image moves at k SHIFT_VX along x relative to it
+                vrx -= periods * shear_vx
             fx, fy, fz, ftx, fty, ftz, h0, h1, h2, fn = pair_force(
                 kn, kt, an, bn, at, bt, mu, hertz, onset, fabs, rotate, meff, reff, rs - r, nx, ny, nz, vrx, vry, vrz,
                 ph[row, 0], ph[row, 1], ph[row, 2], new, dt)
+            if tally:
+                virial[0] += fx * dx
+                virial[1] += fx * dy
+                virial[2] += fx * dz
+                virial[3] += fy * dx
+                virial[4] += fy * dy
+                virial[5] += fy * dz
+                virial[6] += fz * dx
+                virial[7] += fz * dy
+                virial[8] += fz * dz
+                virial[9] += 1.0
             ph[row, 0] = h0
             ph[row, 1] = h1
             ph[row, 2] = h2
@@ -411,17 +448,9 @@ def kick_and_predict(i, v, w, vp, wp, f, tq, a, b, predict):
     see at t + dt: the prediction v(t) + dt F(t)/m, ω(t) + dt T(t)/I (predict True), or the half-step velocity
     v(t + dt/2), ω(t + dt/2), as LAMMPS `fix nve/sphere` (run.dashpot_velocity = "half_step")."""
     kick(i, v, w, f, tq, a, b)
-    if predict:
-        vp[i, 0] = v[i, 0] + a * f[i, 0]
-        vp[i, 1] = v[i, 1] + a * f[i, 1]
-        vp[i, 2] = v[i, 2] + a * f[i, 2]
-        wp[i, 0] = w[i, 0] + b * tq[i, 0]
-        wp[i, 1] = w[i, 1] + b * tq[i, 1]
-        wp[i, 2] = w[i, 2] + b * tq[i, 2]
-    else:
-        for c in range(3):
-            vp[i, c] = v[i, c]
-            wp[i, c] = w[i, c]
+    for c in range(3):
+        vp[i, c] = v[i, c] + a * f[i, c] if predict else v[i, c]
+        wp[i, c] = w[i, c] + b * tq[i, c] if predict else w[i, c]
 
 
 @nb.njit(cache=True, inline="always")

@@ -24,7 +24,7 @@ import math
 import numba as nb
 import numpy as np
 
-from hopper.dem.cells import minimum_image
+from hopper.dem.cells import image
 from hopper.dem.walls import wall_distance
 from hopper.flow import correlations
 
@@ -300,7 +300,7 @@ def bulk_solid_fraction(x: np.ndarray, rad: np.ndarray, active: np.ndarray, dim:
 def max_overlap(x, rad, active, nb_start, nb_j, wmask, walls, g):
     """The largest overlap of a particle with another (over the smaller of their diameters) and with a wall (over
     its diameter), from the neighbour lists and wall masks: (pair, wall). Pairs are taken to the nearest image of
-    the grid `g`'s period (hopper.dem.cells)."""
+    the grid `g`'s periods (hopper.dem.cells.image)."""
     pair = 0.0
     wall = 0.0
     for i in range(x.shape[0]):
@@ -308,9 +308,7 @@ def max_overlap(x, rad, active, nb_start, nb_j, wmask, walls, g):
             continue
         for k in range(nb_start[i], nb_start[i + 1]):
             j = nb_j[k]
-            dx = x[i, 0] - x[j, 0]
-            dy, _ = minimum_image(x[i, 1] - x[j, 1], g)
-            dz = x[i, 2] - x[j, 2]
+            dx, dy, dz, _ = image(x[i, 0] - x[j, 0], x[i, 1] - x[j, 1], x[i, 2] - x[j, 2], g)
             ov = (rad[i] + rad[j] - math.sqrt(dx * dx + dy * dy + dz * dz)) / (2.0 * min(rad[i], rad[j]))
             pair = max(pair, ov)
         for q in range(walls.shape[0]):

@@ -1,11 +1,13 @@
 """Periodic shear cells for calibrating a DEM material (hopper.dem.calibrate; docs/reference.md §13).
 
-Two cells share one compiled kernel. Every contact is hopper.dem.contact.contact_force (normal, tangential and
-rolling, from the scene's packed law; the tangential force of a pair acts on the lever R, or R − δ/2 with
-torque_arm "contact_point", and of a wall contact on R, as in hopper.dem.integrate) and the
-integration is that of hopper.dem.integrate, by its own step functions (velocity Verlet; the dashpots and the
+Two cells share one compiled kernel, and it is the hopper's where the physics is the same: the neighbour search
+(hopper.dem.cells, with the cell's box as its periodic images), the particle–particle contact loop
+(hopper.dem.integrate.pair_forces, with the scene's packed law: normal, tangential and rolling, every contact
+option) and the velocity-Verlet step (hopper.dem.integrate.kick_and_predict, drift and kick: the dashpots and the
 histories see the predicted velocity v(t) + dt F(t)/m, or with run.dashpot_velocity = "half_step" the half-step
-velocity, docs/reference.md §11.2), so that a material is sheared with the law and the integrator of its scene:
+velocity, docs/reference.md §11.2). What is the cell's own is its boundary: the Lees–Edwards image (set into the
+grid as its SHIFT_X, SHIFT_VX), the walls, the servo and the measurements. So a material is sheared with the law
+and the integrator of its scene:
 
 * **bulk** (`le = True`): a box periodic in x (and z in 3D) and, through Lees–Edwards images, in y. The image of the
   box above is displaced by `offset` in x and moves at U = γ̇ L_y (Lees & Edwards 1972): a particle leaving through
@@ -13,8 +15,9 @@ velocity, docs/reference.md §11.2), so that a material is sheared with the law 
   shifted image, its relative velocity corrected by ∓U. Velocities are lab velocities; the mean flow is the affine
   profile u(y) = γ̇ (y − L_y/2) e_x that the boundary drives. Gravity is absent.
 * **wall** (`le = False`): periodic in x (and z); a flat plane at y = 0 with the scene's wall law below, and on top
-  either a frictionless piston plane at y = L_y (for compaction) or a rigid plate of frozen particles (`kind` 1)
-  moving at `plate_vx`, whose lower face carries the load. The layer is sheared along the wall.
+  either a frictionless piston plane at y = L_y (for compaction) or a rigid plate of frozen particles (`kind` 1;
+  hopper.dem.cells.FROZEN, of mass hopper.dem.integrate.RIGID_MASS and zero inverse mass and inertia, so that the
+  hopper's step moves them at their velocity) moving at `plate_vx`, whose lower face carries the load. The layer is sheared along the wall.
 
 **Normal stress control** (servo). The cell height follows ε̇ = clip(G (σ − σ*)/σ*, ±ε̇_max): every free particle's
 y (all coordinates in the isotropic mode) is scaled by s = 1 + ε̇ dt about y = 0 and so is L_y (the plate is shifted
@@ -29,13 +32,14 @@ the load on the piston or the plate over the wall area. With a proportional gain
 f the force on particle i from j, l = x_i − x_j the branch vector (through the nearest image), V the box volume
 (area in 2D: discs are per unit depth). Particle volumes over V give the solid fraction.
 
-**Neighbour lists.** Cells of edge ≥ 2 R_max + skin; a pair is listed if its nearest image is within R_i + R_j + skin.
+**Neighbour lists** (hopper.dem.cells): cells of edge ≥ 2 R_max + skin tiling the box (along y in the wall cell, the
+particles' extent); a pair is listed if its nearest image is within R_i + R_j + skin.
 Displacements are tracked relative to the affine motion of the box (shear and dilation); the list is rebuilt when
 2 max|u_non-affine| + r_cut (γ̇ Δt + Σ |ln s|) reaches the skin, which bounds the relative motion of every pair
 (across the Lees–Edwards boundary too: the shifted image moves with the affine field). Contact histories
 (tangential and rolling) are the history pools of the hopper kernels (hopper.dem.history): a touching contact holds
-a row, carried over to the new list at a rebuild. The pair pool is kept at least as large as the list (and the
-wall pool at a row per particle and plane), so the contact loops never find it empty.
+a row, carried over to the new list at a rebuild. The pair pool grows as the hopper's does; the wall pool holds a
+row per particle and plane, so the wall loop never finds it empty.
 
 Array slots are the constants below. Units are those of the scene (SI, or any consistent set).
 """
@@ -46,14 +50,20 @@ import math
 import numba as nb
 import numpy as np
 
-from hopper.dem.contact import ARM, MUR, contact_force
-from hopper.dem.history import NO_ROW, carry_rows, empty_pool, grow, release, release_all, row_width
-from hopper.dem.integrate import drift, kick, kick_and_predict, uniform
+from hopper.dem import integrate as K
+from hopper.dem.cells import (FROZEN, INV_PERIOD_X, INV_PERIOD_Y, INV_PERIOD_Z, MIN_PERIODIC_CELLS, PERIOD_X,
+                              PERIOD_Y, PERIOD_Z, SHIFT_VX, SHIFT_X, build_neighbours, tile, GRID_SIZE)
+from hopper.dem.contact import MUR, contact_force
+from hopper.dem.history import NO_ROW, carry_rows, empty_pool, release, release_all, row_width
+from hopper.dem.integrate import (PAIR_FREE, RIGID_MASS, VIRIAL_SIZE, WALL_FREE, drift, kick, kick_and_predict,
+                                  pair_forces, uniform)
+from hopper.errors import SolverFailure
 
 # c (float64): the cell's parameters and state
-(LX, LY, LZ, OFFSET, RATE, DT, SKIN, DIM, LE, MODE, TARGET, GAIN, RATE_MAX, PLATE_VX, PISTON, SINCE, RCUT,
- MEASURE, BUILDS, HALF_STEP) = range(20)
-C_SIZE = 20
+# (DT is the time step, as sim[DT]; the skin is sim[SKIN])
+(LX, LY, LZ, OFFSET, RATE, DT, DIM, LE, MODE, TARGET, GAIN, RATE_MAX, PISTON, SINCE, RCUT, MEASURE,
+ BUILDS) = range(17)
+C_SIZE = 17
 #: servo modes
 OFF, AXIAL, ISOTROPIC = 0, 1, 2
 #: below this fraction of the target stress the servo closes the cell at its largest rate (a convention)
@@ -68,35 +78,10 @@ INST_SIZE = 29
 SAMPLES = 0
 INV_VOLUME = INST_SIZE + 1
 ACC_SIZE = INST_SIZE + 2
-# nfree (int64): the free rows of the pair pool and of the wall pool
-PAIR_FREE, WALL_FREE = 0, 1
+# sim, cnt: the hopper's run constants and counters (hopper.dem.integrate; the cell uses DT, SKIN and HALF_STEP, and the
+# free rows of its pools, PAIR_FREE and WALL_FREE); g: the hopper's cell grid (hopper.dem.cells)
 
 
-@nb.njit(cache=True, fastmath=True, inline="always")
-def _image(dx, dy, dz, lx, ly, lz, offset, u, le, dim3):
-    """Nearest image of the separation (dx, dy, dz) of two particles inside the box, and the x velocity to add to
-    the partner's (Lees–Edwards: the image above is displaced by offset and moves at u = γ̇ L_y)."""
-    du = 0.0
-    if le and dy > 0.5 * ly:  # the partner is seen through the image above: x + offset, v_x + U
-        dy -= ly
-        dx -= offset
-        du = u
-        dx -= lx * math.floor(dx / lx + 0.5)
-    elif le and dy < -0.5 * ly:
-        dy += ly
-        dx += offset
-        du = -u
-        dx -= lx * math.floor(dx / lx + 0.5)
-    elif dx > 0.5 * lx:
-        dx -= lx
-    elif dx < -0.5 * lx:
-        dx += lx
-    if dim3:
-        if dz > 0.5 * lz:
-            dz -= lz
-        elif dz < -0.5 * lz:
-            dz += lz
-    return dx, dy, dz, du
 
 
 @nb.njit(cache=True)
@@ -141,136 +126,60 @@ def random_placement(rad, lo, hi, dim, le, rng):
             return x, i
     return x, n
 
-
 @nb.njit(cache=True)
-def _scan(x, rad, kind, c, start, order, ncell, csize, ylo, nb_start, nb_j, fill_pass):
-    """One pass over the candidate pairs: count each particle's partners (fill_pass False) or write them."""
-    n = x.shape[0]
-    ncx, ncy, ncz = ncell[0], ncell[1], ncell[2]
-    skin = c[SKIN]
-    le = c[LE] != 0.0
-    dim3 = c[DIM] == 3.0
-    rc = c[RCUT]
-    for i in range(n):
-        xi = x[i, 0]
-        yi = x[i, 1]
-        zi = x[i, 2]
-        cy = min(max(int(math.floor((yi - ylo) / csize[1])), 0), ncy - 1)
-        k = nb_start[i] if fill_pass else 0
-        for dyc in range(-1, 2):
-            cyy = cy + dyc
-            xs = xi
-            if le:
-                if cyy < 0:  # partners seen through the image below (x − offset): look near x_i + offset
-                    cyy += ncy
-                    xs = xi + c[OFFSET]
-                elif cyy >= ncy:
-                    cyy -= ncy
-                    xs = xi - c[OFFSET]
-            elif cyy < 0 or cyy >= ncy:
-                continue
-            kx0 = int(math.floor((xs - rc) / csize[0]))
-            kx1 = int(math.floor((xs + rc) / csize[0]))
-            if dim3:
-                kz0 = int(math.floor((zi - rc) / csize[2]))
-                kz1 = int(math.floor((zi + rc) / csize[2]))
-            else:
-                kz0 = 0
-                kz1 = 0
-            for kz in range(kz0, kz1 + 1):
-                czz = kz % ncz
-                for kx in range(kx0, kx1 + 1):
-                    cxx = kx % ncx
-                    cell = (czz * ncy + cyy) * ncx + cxx
-                    for p in range(start[cell], start[cell + 1]):
-                        j = order[p]
-                        if j <= i or (kind[i] != 0 and kind[j] != 0):
-                            continue
-                        dx, dy, dz, du = _image(xi - x[j, 0], yi - x[j, 1], zi - x[j, 2], c[LX], c[LY], c[LZ],
-                                                c[OFFSET], 0.0, le, dim3)
-                        cut = rad[i] + rad[j] + skin
-                        if dx * dx + dy * dy + dz * dz < cut * cut:
-                            if fill_pass:
-                                nb_j[k] = j
-                            k += 1
-        if not fill_pass:
-            nb_start[i + 1] = k
-
-
-@nb.njit(cache=True)
-def build_neighbours(x, rad, kind, c):
-    """Half neighbour list (CSR: row i holds the partners j > i) from a cell list of the periodic box."""
-    n = x.shape[0]
-    rc = c[RCUT]
-    ncell = np.ones(3, np.int64)
-    csize = np.ones(3)
-    ncell[0] = max(int(c[LX] / rc), 1)
-    csize[0] = c[LX] / ncell[0]
-    ylo = 0.0
-    if c[LE] != 0.0:
-        ncell[1] = max(int(c[LY] / rc), 1)
-        csize[1] = c[LY] / ncell[1]
-    else:
-        ylo = x[0, 1]
-        yhi = x[0, 1]
-        for i in range(n):
-            ylo = min(ylo, x[i, 1])
-            yhi = max(yhi, x[i, 1])
-        ncell[1] = max(int((yhi - ylo) / rc), 1)
-        csize[1] = max((yhi - ylo) / ncell[1], rc)
+def _set_images(g, c):
+    """The periodic images of the cell's box into the grid g (hopper.dem.cells.image): periodic along x (and z in
+    3D) and, in the bulk cell, along y through the image above displaced by the offset and moving at U = γ̇ L_y."""
+    g[PERIOD_X] = c[LX]
+    g[INV_PERIOD_X] = 1.0 / c[LX]
     if c[DIM] == 3.0:
-        ncell[2] = max(int(c[LZ] / rc), 1)
-        csize[2] = c[LZ] / ncell[2]
-    ntot = ncell[0] * ncell[1] * ncell[2]
-    cell_of = np.empty(n, np.int64)
-    start = np.zeros(ntot + 1, np.int64)
+        g[PERIOD_Z] = c[LZ]
+        g[INV_PERIOD_Z] = 1.0 / c[LZ]
+    if c[LE] != 0.0:
+        g[PERIOD_Y] = c[LY]
+        g[INV_PERIOD_Y] = 1.0 / c[LY]
+        g[SHIFT_X] = c[OFFSET]
+        g[SHIFT_VX] = c[RATE] * c[LY]
+
+
+@nb.njit(cache=True)
+def build_list(x, rad, kind, c, g, skin):
+    """The half neighbour list (CSR: nb_start, nb_j) of the cell by the hopper's search (hopper.dem.cells), the
+    grid g tiling the box (along y in the wall cell, the particles' extent), the plate's particles FROZEN (never
+    paired with each other)."""
+    _set_images(g, c)
+    n = x.shape[0]
+    lo = np.zeros(3)
+    ext = np.array([c[LX], c[LY], c[LZ]])
+    if c[LE] == 0.0:
+        lo[1] = x[:, 1].min()
+        ext[1] = x[:, 1].max() - lo[1]
+    if tile(g, lo, ext, c[RCUT], int(c[DIM])) < MIN_PERIODIC_CELLS:
+        raise SolverFailure("the shear cell has become narrower than three neighbour ranges")
+    active = np.ones(n, np.int8)
     for i in range(n):
-        cx = min(max(int(math.floor(x[i, 0] / csize[0])), 0), ncell[0] - 1)
-        cy = min(max(int(math.floor((x[i, 1] - ylo) / csize[1])), 0), ncell[1] - 1)
-        cz = min(max(int(math.floor(x[i, 2] / csize[2])), 0), ncell[2] - 1) if c[DIM] == 3.0 else 0
-        cell_of[i] = (cz * ncell[1] + cy) * ncell[0] + cx
-        start[cell_of[i] + 1] += 1
-    for q in range(ntot):
-        start[q + 1] += start[q]
-    fill = start[:-1].copy()
-    order = np.empty(n, np.int64)
-    for i in range(n):
-        order[fill[cell_of[i]]] = i
-        fill[cell_of[i]] += 1
-    nb_start = np.zeros(n + 1, np.int64)
-    dummy = np.empty(0, np.int64)
-    _scan(x, rad, kind, c, start, order, ncell, csize, ylo, nb_start, dummy, False)
-    for i in range(n):
-        nb_start[i + 1] += nb_start[i]
-    nb_j = np.empty(nb_start[n], np.int64)
-    _scan(x, rad, kind, c, start, order, ncell, csize, ylo, nb_start, nb_j, True)
+        if kind[i] != 0:
+            active[i] = FROZEN
+    nb_start, nb_j, _, _ = build_neighbours(g, x, rad, active, skin)
     return nb_start, nb_j
 
 
-@nb.njit(cache=True)
-def _pool_for_list(ph, pfree, nfree, pairs):
-    """The pair pool grown (hopper.dem.history.grow) until it has a row for every list pair: (ph, pfree, nfree)."""
-    while ph.shape[0] < pairs:
-        ph, pfree, nfree = grow(ph, pfree, nfree)
-    return ph, pfree, nfree
-
-
 @nb.njit(cache=True, fastmath=True, inline="always")
-def _wall_contact(law, i, q, d, ny, x, v, w, f, tq, rad, mass, wslot, wph, wfree, nfree, dt):
+def _wall_contact(law, i, q, d, ny, x, v, w, f, tq, rad, mass, wslot, wph, wfree, cnt, dt):
     """Contact of particle i with a plane y = const whose normal (0, ny, 0) points to the particle (R* = R_i, as
     hopper.dem.walls.wall_reff for planes); returns the contact flag and the force on i (touching, fx, fy, fz).
-    The contact's history row is wslot[i, q] of the wall pool (wph, wfree, nfree[WALL_FREE])."""
+    The contact's history row is wslot[i, q] of the wall pool (wph, wfree, cnt[WALL_FREE])."""
     ri = rad[i]
     row = wslot[i, q]
     if d >= ri:
         if row != NO_ROW:
-            nfree[WALL_FREE] = release(wph, wfree, nfree[WALL_FREE], row)
+            cnt[WALL_FREE] = release(wph, wfree, cnt[WALL_FREE], row)
             wslot[i, q] = NO_ROW
         return False, 0.0, 0.0, 0.0
     new = row == NO_ROW
     if new:
-        nfree[WALL_FREE] -= 1
-        row = wfree[nfree[WALL_FREE]]
+        cnt[WALL_FREE] -= 1
+        row = wfree[cnt[WALL_FREE]]
         wslot[i, q] = row
     # contact-point velocity v + R n × ω (hopper/dem/integrate.py)
     vrx = v[i, 0] + ri * (ny * w[i, 2])
@@ -287,96 +196,22 @@ def _wall_contact(law, i, q, d, ny, x, v, w, f, tq, rad, mass, wslot, wph, wfree
     tq[i, 2] += tz + ri * (ny * ftx)
     return True, fx, fy, fz
 
-
 @nb.njit(cache=True, fastmath=True)
-def compute_forces(x, v, w, f, tq, rad, mass, kind, nb_start, nb_j, nb_slot, ph, pfree, wslot, wph, wfree, nfree,
-                   pp, pw, pl, c, inst):
-    """Contact forces and torques at the current state (velocities v, w as given: the predicted ones), the contact
-    part of the stress, the loads on the top (piston or plate) and on the bottom wall, into inst. A contact that
-    closes takes a row of its pool (the pair pool ph, pfree, nfree[PAIR_FREE] has one for every list pair; the
-    wall pool one for every particle and plane), one that opens gives it back."""
+def compute_forces(x, v, w, f, tq, rad, mass, kind, nb_start, nb_j, nb_slot, ph, pfree, wslot, wph, wfree, cnt,
+                   pp, pw, pl, sim, g, c, inst):
+    """Contact forces and torques at the current state (velocities v, w as given: the predicted ones): the pairs by
+    the hopper's contact loop (hopper.dem.integrate.pair_forces, through the grid g's images), the contact part of
+    the stress (its virial), the loads on the top (piston or plate) and on the bottom wall, into inst. A contact
+    that closes takes a row of its pool, one that opens gives it back; returns the pair pool (ph, pfree), new
+    arrays if it grew (the wall pool has a row for every particle and plane)."""
     n = x.shape[0]
     dt = c[DT]
-    lx, ly, lz, offset = c[LX], c[LY], c[LZ], c[OFFSET]
-    u = c[RATE] * ly
-    le = c[LE] != 0.0
-    dim3 = c[DIM] == 3.0
-    half_overlap = 0.5 * pp[ARM]  # torque_arm "contact_point": a pair's lever is R − δ/2
     for i in range(n):
         for a in range(3):
             f[i, a] = 0.0
             tq[i, a] = 0.0
-    s00 = s01 = s02 = s10 = s11 = s12 = s20 = s21 = s22 = 0.0
-    ncontacts = 0.0
-    for i in range(n):
-        ri = rad[i]
-        mi = mass[i]
-        for k in range(nb_start[i], nb_start[i + 1]):
-            j = nb_j[k]
-            dx, dy, dz, du = _image(x[i, 0] - x[j, 0], x[i, 1] - x[j, 1], x[i, 2] - x[j, 2], lx, ly, lz, offset, u,
-                                    le, dim3)
-            r2 = dx * dx + dy * dy + dz * dz
-            rj = rad[j]
-            rs = ri + rj
-            row = nb_slot[k]
-            if r2 >= rs * rs:
-                if row != NO_ROW:
-                    nfree[PAIR_FREE] = release(ph, pfree, nfree[PAIR_FREE], row)
-                    nb_slot[k] = NO_ROW
-                continue
-            new = row == NO_ROW
-            if new:
-                nfree[PAIR_FREE] -= 1
-                row = pfree[nfree[PAIR_FREE]]
-                nb_slot[k] = row
-            r = math.sqrt(r2)
-            nx = dx / r
-            ny = dy / r
-            nz = dz / r
-            mj = mass[j]
-            # a frozen (plate) particle moves as a rigid wall: the reduced mass is the free partner's
-            if kind[i] != 0:
-                meff = mj
-            elif kind[j] != 0:
-                meff = mi
-            else:
-                meff = mi * mj / (mi + mj)
-            sx = ri * w[i, 0] + rj * w[j, 0]
-            sy = ri * w[i, 1] + rj * w[j, 1]
-            sz = ri * w[i, 2] + rj * w[j, 2]
-            vrx = v[i, 0] - v[j, 0] - du + (ny * sz - nz * sy)
-            vry = v[i, 1] - v[j, 1] + (nz * sx - nx * sz)
-            vrz = v[i, 2] - v[j, 2] + (nx * sy - ny * sx)
-            fx, fy, fz, ftx, fty, ftz, tx, ty, tz = contact_force(
-                pp, meff, ri * rj / rs, rs - r, nx, ny, nz, vrx, vry, vrz, w[i, 0] - w[j, 0], w[i, 1] - w[j, 1],
-                w[i, 2] - w[j, 2], ph, row, new, dt)
-            f[i, 0] += fx
-            f[i, 1] += fy
-            f[i, 2] += fz
-            f[j, 0] -= fx
-            f[j, 1] -= fy
-            f[j, 2] -= fz
-            cx = ny * ftz - nz * fty
-            cy = nz * ftx - nx * ftz
-            cz = nx * fty - ny * ftx
-            ai = ri - half_overlap * (rs - r)
-            aj = rj - half_overlap * (rs - r)
-            tq[i, 0] += tx - ai * cx
-            tq[i, 1] += ty - ai * cy
-            tq[i, 2] += tz - ai * cz
-            tq[j, 0] -= tx + aj * cx
-            tq[j, 1] -= ty + aj * cy
-            tq[j, 2] -= tz + aj * cz
-            s00 += fx * dx
-            s01 += fx * dy
-            s02 += fx * dz
-            s10 += fy * dx
-            s11 += fy * dy
-            s12 += fy * dz
-            s20 += fz * dx
-            s21 += fz * dy
-            s22 += fz * dz
-            ncontacts += 1.0
+    virial = np.zeros(VIRIAL_SIZE)
+    ph, pfree = pair_forces(x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph, pfree, pp, sim, g, cnt, virial)
     wfx = wfy = wfz = wfn = wfa = nwall = slip = 0.0
     top_fx = top_fy = 0.0
     if c[LE] == 0.0:
@@ -384,7 +219,7 @@ def compute_forces(x, v, w, f, tq, rad, mass, kind, nb_start, nb_j, nb_slot, ph,
             if kind[i] != 0:
                 continue
             touch, fx, fy, fz = _wall_contact(pw, i, 0, x[i, 1], 1.0, x, v, w, f, tq, rad, mass, wslot, wph, wfree,
-                                              nfree, dt)
+                                              cnt, dt)
             if touch:
                 wfx += fx
                 wfy += fy
@@ -395,7 +230,7 @@ def compute_forces(x, v, w, f, tq, rad, mass, kind, nb_start, nb_j, nb_slot, ph,
                 slip += v[i, 0]
             if c[PISTON] != 0.0:
                 touch, fx, fy, fz = _wall_contact(pl, i, 1, c[LY] - x[i, 1], -1.0, x, v, w, f, tq, rad, mass, wslot,
-                                                  wph, wfree, nfree, dt)
+                                                  wph, wfree, cnt, dt)
                 top_fx -= fx
                 top_fy -= fy
         for i in range(n):
@@ -404,15 +239,15 @@ def compute_forces(x, v, w, f, tq, rad, mass, kind, nb_start, nb_j, nb_slot, ph,
                 top_fy += f[i, 1]
     volume = c[LX] * c[LY] * (c[LZ] if c[DIM] == 3.0 else 1.0)
     inv = 1.0 / volume
-    inst[SIG + 0] = s00 * inv
-    inst[SIG + 1] = s01 * inv
-    inst[SIG + 2] = s02 * inv
-    inst[SIG + 3] = s10 * inv
-    inst[SIG + 4] = s11 * inv
-    inst[SIG + 5] = s12 * inv
-    inst[SIG + 6] = s20 * inv
-    inst[SIG + 7] = s21 * inv
-    inst[SIG + 8] = s22 * inv
+    inst[SIG + 0] = virial[0] * inv
+    inst[SIG + 1] = virial[1] * inv
+    inst[SIG + 2] = virial[2] * inv
+    inst[SIG + 3] = virial[3] * inv
+    inst[SIG + 4] = virial[4] * inv
+    inst[SIG + 5] = virial[5] * inv
+    inst[SIG + 6] = virial[6] * inv
+    inst[SIG + 7] = virial[7] * inv
+    inst[SIG + 8] = virial[8] * inv
     inst[TOP_FX] = top_fx
     inst[TOP_FY] = top_fy
     inst[WALL_FX] = -wfx  # on the wall
@@ -420,10 +255,11 @@ def compute_forces(x, v, w, f, tq, rad, mass, kind, nb_start, nb_j, nb_slot, ph,
     inst[WALL_FZ] = -wfz
     inst[WALL_FN_POS] = wfn
     inst[WALL_FN_ABS] = wfa
-    inst[CONTACTS] = ncontacts
+    inst[CONTACTS] = virial[9]
     inst[WALL_CONTACTS] = nwall
     inst[SLIP_V] = slip
     inst[VOLUME] = volume
+    return ph, pfree
 
 
 @nb.njit(cache=True, fastmath=True)
@@ -474,34 +310,27 @@ def _servo_stress(c, inst):
 
 @nb.njit(cache=True, fastmath=True)
 def advance(x, v, w, vp, wp, f, tq, u, rad, mass, inv_mass, inv_inertia, kind, nb_start, nb_j, nb_slot, ph, pfree,
-            wslot, wph, wfree, nfree, pp, pw, pl, c, inst, acc, nsteps):
+            wslot, wph, wfree, cnt, pp, pw, pl, sim, g, c, inst, acc, nsteps):
     """Advance nsteps velocity-Verlet steps with the hopper's step functions (hopper.dem.integrate.kick_and_predict,
-    drift and kick: the contacts see the predicted velocity, or with c[HALF_STEP] the half-step one). Returns the neighbour arrays and the
-    pair pool (nb_start, nb_j, nb_slot, ph, pfree): new arrays after a rebuild or a growth."""
+    drift and kick: the contacts see the predicted velocity, or with sim[HALF_STEP] the half-step one; the plate's
+    zero inverse mass keeps it at its velocity). Returns the neighbour arrays and the pair pool (nb_start, nb_j,
+    nb_slot, ph, pfree): new arrays after a rebuild or a growth."""
     n = x.shape[0]
     dt = c[DT]
     hdt = 0.5 * dt
     dim3 = c[DIM] == 3.0
     le = c[LE] != 0.0
-    predict = c[HALF_STEP] == 0.0
+    predict = sim[K.HALF_STEP] == 0.0
     for _ in range(nsteps):
         rate = c[RATE]
         h = 0.5 * c[LY]
-        pvx = c[PLATE_VX]
         maxu2 = 0.0
         for i in range(n):
-            if kind[i] != 0:
-                x[i, 0] += dt * pvx
-                u[i, 0] += dt * pvx
-                for a in range(3):
-                    vp[i, a] = v[i, a]
-                    wp[i, a] = 0.0
-            else:
-                kick_and_predict(i, v, w, vp, wp, f, tq, inv_mass[i] * hdt, inv_inertia[i] * hdt, predict)
-                u[i, 0] += dt * (v[i, 0] - rate * (x[i, 1] - h))
-                u[i, 1] += dt * v[i, 1]
-                u[i, 2] += dt * v[i, 2]
-                drift(i, x, v, dt)
+            kick_and_predict(i, v, w, vp, wp, f, tq, inv_mass[i] * hdt, inv_inertia[i] * hdt, predict)
+            u[i, 0] += dt * (v[i, 0] - rate * (x[i, 1] - h))
+            u[i, 1] += dt * v[i, 1]
+            u[i, 2] += dt * v[i, 2]
+            drift(i, x, v, dt)
             d2 = u[i, 0] * u[i, 0] + u[i, 1] * u[i, 1] + u[i, 2] * u[i, 2]
             if d2 > maxu2:
                 maxu2 = d2
@@ -558,24 +387,19 @@ def advance(x, v, w, vp, wp, f, tq, u, rad, mass, inv_mass, inv_inertia, kind, n
             x[i, 0] -= lx * math.floor(x[i, 0] / lx)
             if dim3:
                 x[i, 2] -= lz * math.floor(x[i, 2] / lz)
-        if 2.0 * math.sqrt(maxu2) + c[RCUT] * c[SINCE] > c[SKIN]:
-            new_start, new_j = build_neighbours(x, rad, kind, c)
-            nb_slot, nfree[PAIR_FREE] = carry_rows(nb_start, nb_j, nb_slot, new_start, new_j, np.zeros(n, np.int8),
-                                                   ph, pfree)
-            ph, pfree, nfree[PAIR_FREE] = _pool_for_list(ph, pfree, nfree[PAIR_FREE], new_j.shape[0])
+        _set_images(g, c)
+        if 2.0 * math.sqrt(maxu2) + c[RCUT] * c[SINCE] > sim[K.SKIN]:
+            new_start, new_j = build_list(x, rad, kind, c, g, sim[K.SKIN])
+            nb_slot, cnt[PAIR_FREE] = carry_rows(nb_start, nb_j, nb_slot, new_start, new_j, np.zeros(n, np.int8), ph,
+                                                 pfree)
             nb_start = new_start
             nb_j = new_j
             u[:, :] = 0.0
             c[SINCE] = 0.0
             c[BUILDS] += 1.0
-        compute_forces(x, vp, wp, f, tq, rad, mass, kind, nb_start, nb_j, nb_slot, ph, pfree, wslot, wph, wfree, nfree,
-                       pp, pw, pl, c, inst)
+        ph, pfree = compute_forces(x, vp, wp, f, tq, rad, mass, kind, nb_start, nb_j, nb_slot, ph, pfree, wslot, wph,
+                                   wfree, cnt, pp, pw, pl, sim, g, c, inst)
         for i in range(n):
-            if kind[i] != 0:
-                v[i, 0] = pvx
-                v[i, 1] = 0.0
-                v[i, 2] = 0.0
-                continue
             kick(i, v, w, f, tq, inv_mass[i] * hdt, inv_inertia[i] * hdt)
         _kinetic(x, v, mass, kind, c, inst)
         if c[MEASURE] != 0.0:
@@ -608,24 +432,28 @@ class ShearCell:
         c = np.zeros(C_SIZE)
         c[LX], c[LY], c[LZ] = box[0], box[1], (box[2] if dim == 3 else 1.0)
         c[DT] = dt
-        c[SKIN] = skin
         c[DIM] = dim
         c[LE] = 1.0 if le else 0.0
-        c[HALF_STEP] = 1.0 if half_step else 0.0
         c[RCUT] = 2.0 * float(rad.max()) + skin
         piston_law = dataclasses.replace(particle_law, friction=0.0)
         width = row_width(particle_law.packed()[MUR] > 0.0 or wall_law.packed()[MUR] > 0.0)
         wph, wfree = empty_pool(width, 2 * n)
+        sim = np.zeros(K.SIM_SIZE)
+        sim[K.DT] = dt
+        sim[K.SKIN] = skin
+        sim[K.HALF_STEP] = 1.0 if half_step else 0.0
+        cnt = np.zeros(K.CNT_SIZE, np.int64)
+        cnt[WALL_FREE] = 2 * n
         self.a = dict(
             x=np.ascontiguousarray(positions, float).copy(), v=np.zeros((n, 3)), w=np.zeros((n, 3)),
             vp=np.zeros((n, 3)), wp=np.zeros((n, 3)), f=np.zeros((n, 3)), tq=np.zeros((n, 3)), u=np.zeros((n, 3)),
             rad=rad, mass=mass, inv_mass=1.0 / mass, inv_inertia=1.0 / (INERTIA_FACTOR[dim] * mass * rad**2),
-            kind=np.zeros(n, np.int8), nb_start=np.zeros(n + 1, np.int64), nb_j=np.zeros(0, np.int64),
+            kind=np.zeros(n, np.int8), nb_start=np.zeros(n + 1, np.int64), nb_j=np.zeros(0, np.int32),
             nb_slot=np.zeros(0, np.int32), ph=np.zeros((0, width)), pfree=np.zeros(0, np.int32),
-            wslot=np.full((n, 2), NO_ROW, np.int32), wph=wph, wfree=wfree, nfree=np.array([0, 2 * n], np.int64),
+            wslot=np.full((n, 2), NO_ROW, np.int32), wph=wph, wfree=wfree, cnt=cnt,
             pp=np.array(particle_law.packed()),
-            pw=np.array(wall_law.packed()), pl=np.array(piston_law.packed()), c=c, inst=np.zeros(INST_SIZE),
-            acc=np.zeros(ACC_SIZE))
+            pw=np.array(wall_law.packed()), pl=np.array(piston_law.packed()), sim=sim, g=np.zeros(GRID_SIZE), c=c,
+            inst=np.zeros(INST_SIZE), acc=np.zeros(ACC_SIZE))
         self.particle_volume = float(np.sum(np.pi * rad**2 if dim == 2 else 4.0 / 3.0 * np.pi * rad**3))
         self.refresh()
 
@@ -637,23 +465,23 @@ class ShearCell:
                    scene.run["skin"], box, le, half_step=scene.run["dashpot_velocity"] == "half_step")
 
     _ORDER = ("x", "v", "w", "vp", "wp", "f", "tq", "u", "rad", "mass", "inv_mass", "inv_inertia", "kind",
-              "nb_start", "nb_j", "nb_slot", "ph", "pfree", "wslot", "wph", "wfree", "nfree", "pp", "pw", "pl", "c",
-              "inst", "acc")
+              "nb_start", "nb_j", "nb_slot", "ph", "pfree", "wslot", "wph", "wfree", "cnt", "pp", "pw", "pl", "sim",
+              "g", "c", "inst", "acc")
     _FORCES = ("x", "v", "w", "f", "tq", "rad", "mass", "kind", "nb_start", "nb_j", "nb_slot", "ph", "pfree",
-               "wslot", "wph", "wfree", "nfree", "pp", "pw", "pl", "c", "inst")
+               "wslot", "wph", "wfree", "cnt", "pp", "pw", "pl", "sim", "g", "c", "inst")
 
     def refresh(self) -> None:
         """Rebuild the neighbour list, forget the pairs' contact histories (the walls' are kept) and recompute the
         forces now (after a change made by hand)."""
         a = self.a
-        a["nb_start"], a["nb_j"] = build_neighbours(a["x"], a["rad"], a["kind"], a["c"])
+        a["nb_start"], a["nb_j"] = build_list(a["x"], a["rad"], a["kind"], a["c"], a["g"], a["sim"][K.SKIN])
         pairs = a["nb_j"].shape[0]
         a["nb_slot"] = np.full(pairs, NO_ROW, np.int32)
         a["ph"], a["pfree"] = empty_pool(a["wph"].shape[1], pairs)
-        a["nfree"][PAIR_FREE] = pairs
+        a["cnt"][PAIR_FREE] = pairs
         a["u"][:] = 0.0
         a["c"][SINCE] = 0.0
-        compute_forces(*(a[k] for k in self._FORCES))
+        a["ph"], a["pfree"] = compute_forces(*(a[k] for k in self._FORCES))
         _kinetic(a["x"], a["v"], a["mass"], a["kind"], a["c"], a["inst"])
 
     def advance(self, nsteps: int) -> None:
@@ -692,24 +520,28 @@ class ShearCell:
         c[MODE], c[TARGET], c[GAIN], c[RATE_MAX] = mode, target, gain, rate_max
 
     def freeze_top(self, depth: float) -> int:
-        """Wall cell: the particles within `depth` of the piston become the rigid plate; the piston goes. Returns
-        how many particles the plate holds."""
+        """Wall cell: the particles within `depth` of the piston become the rigid plate (of mass RIGID_MASS, zero
+        inverse mass and inertia: the step moves them at their velocity); the piston goes. Returns how many
+        particles the plate holds."""
         a = self.a
         top = a["c"][LY]
         plate = (a["x"][:, 1] + a["rad"] > top - depth)
         a["kind"][plate] = 1
         a["v"][plate] = 0.0
         a["w"][plate] = 0.0
+        a["mass"][plate] = RIGID_MASS
+        a["inv_mass"][plate] = 0.0
+        a["inv_inertia"][plate] = 0.0
         a["c"][PISTON] = 0.0
         top = a["wslot"][:, 1].copy()
-        a["nfree"][WALL_FREE] = release_all(top, a["wph"], a["wfree"], a["nfree"][WALL_FREE])
+        a["cnt"][WALL_FREE] = release_all(top, a["wph"], a["wfree"], a["cnt"][WALL_FREE])
         a["wslot"][:, 1] = top
         self.refresh()
         return int(plate.sum())
 
     def set_plate_velocity(self, vx: float) -> None:
+        """The plate moves at vx along x (its velocity, kept by its zero inverse mass)."""
         a = self.a
-        a["c"][PLATE_VX] = vx
         plate = a["kind"] != 0
         a["v"][plate, 0] = vx
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hopper.dem.cells import PERIOD_Y
+from hopper.dem.cells import INV_SIZE, LO, N_CELLS, PERIOD_Y
 from hopper.dem.system import System
 from hopper.files import write_text
 
@@ -21,10 +21,11 @@ def write_extxyz(path: str, system: System, time: float) -> None:
     g = a["g"]
     pbc = 'pbc="F F F"'
     if g[PERIOD_Y] > 0:
-        ext = g[4:7] / g[3]
+        ext = g[N_CELLS:N_CELLS + 3] / g[INV_SIZE:INV_SIZE + 3]
         ext[1] = g[PERIOD_Y]
+        lo = g[LO:LO + 3]
         pbc = (f'Lattice="{ext[0]:.8g} 0 0 0 {ext[1]:.8g} 0 0 0 {ext[2]:.8g}" '
-               f'Origin="{g[0]:.8g} {g[1]:.8g} {g[2]:.8g}" pbc="F T F"')
+               f'Origin="{lo[0]:.8g} {lo[1]:.8g} {lo[2]:.8g}" pbc="F T F"')
     lines = [str(len(sel)), f'Properties={props} Time={time:.9g} Step={system.step} {pbc}']
     x, v, w, r = a["x"][sel], a["v"][sel], a["w"][sel], a["rad"][sel]
     for k, i in enumerate(sel):

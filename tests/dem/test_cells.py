@@ -1,11 +1,12 @@
-"""Cell-list neighbour lists equal the O(N²) definition (periodic along y too)."""
+"""Cell-list neighbour lists equal the O(N²) definition (periodic along y too, and the shear cell's box: periodic
+along x, y and z with a sheared, Lees–Edwards, image across y)."""
 import math
 
 import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from hopper.dem.cells import brute_force_pairs, build_neighbours, grid
+from hopper.dem.cells import FROZEN, SHIFT_X, brute_force_pairs, build_neighbours, grid
 from hopper.errors import InvalidInput
 
 
@@ -56,7 +57,7 @@ def test_periodic_neighbours_equal_brute_force_minimum_image(n, seed, dispersity
     rng = np.random.default_rng(seed)
     rad = 0.5 * (1 + dispersity * rng.uniform(-1, 1, n))
     cell = 2 * rad.max() + skin
-    period = (cells + slack) * cell
+    period = (cells + slack) * cell * (1 + 1e-12)  # (3 cell)/cell may round below 3: keep `cells` whole cells
     side = math.sqrt(n * period / density) / period  # x and z extents for the density asked
     x = np.column_stack([rng.uniform(0, side, n), rng.uniform(-period / 2, period / 2, n), rng.uniform(0, side, n)])
     lo = np.array([0.0, -period / 2, 0.0])
@@ -80,3 +81,37 @@ def test_a_pair_across_the_periodic_boundary_is_found_only_with_the_period():
 def test_a_period_shorter_than_three_cells_is_refused():
     with pytest.raises(InvalidInput, match="fewer than 3"):
         grid(np.array([0.0, -1.0, 0.0]), np.array([5.0, 1.0, 5.0]), 1.2, 3, 2.0)
+
+
+@settings(max_examples=40, deadline=None)
+@given(n=st.integers(1, 300), seed=st.integers(0, 2**31), dim=st.sampled_from([2, 3]),
+       dispersity=st.floats(0, 0.5), skin=st.floats(0.01, 0.5), cells=st.integers(3, 6), density=st.floats(0.05, 1.0),
+       shift=st.floats(0.0, 1.0))
+def test_sheared_periodic_neighbours_equal_brute_force(n, seed, dim, dispersity, skin, cells, density, shift):
+    """The shear cell's box, periodic along x (and z in 3D) and along y through an image shifted by SHIFT_X along x
+    (Lees–Edwards, any shift): the cell list finds exactly the pairs within reach of the nearest image, each once."""
+    rng = np.random.default_rng(seed)
+    rad = 0.5 * (1 + dispersity * rng.uniform(-1, 1, n))
+    cell = 2 * rad.max() + skin
+    side = max((n / density) ** (1 / dim), cells * cell * (1 + 1e-12))
+    box = np.array([side, side * 1.1, side if dim == 3 else 1.0])
+    x = np.zeros((n, 3))
+    x[:, :dim] = rng.uniform(0, 1, (n, dim)) * box[:dim]
+    g = grid(np.zeros(3), box, cell, dim, box[1], period_x=box[0], period_z=box[2] if dim == 3 else 0.0)
+    g[SHIFT_X] = shift * box[0]
+    nb_start, nb_j, _, _ = build_neighbours(g, x, rad, np.ones(n, np.int8), skin)
+    pairs = [tuple(sorted(p)) for p in _pairs(nb_start, nb_j)]
+    assert len(pairs) == len(set(pairs))
+    assert set(pairs) == brute_force_pairs(x, rad, skin, box[1], period_x=box[0],
+                                           period_z=box[2] if dim == 3 else 0.0, shift_x=shift * box[0])
+
+
+def test_frozen_particles_pair_with_free_ones_only():
+    rng = np.random.default_rng(2)
+    n = 200
+    x = rng.uniform(0, 6, (n, 3))
+    rad = np.full(n, 0.5)
+    active = np.where(rng.random(n) < 0.5, FROZEN, 1).astype(np.int8)
+    nb_start, nb_j, _, _ = build_neighbours(grid(np.zeros(3), np.full(3, 6.0), 1.2, 3), x, rad, active, 0.2)
+    want = {(i, j) for i, j in brute_force_pairs(x, rad, 0.2) if not active[i] == active[j] == FROZEN}
+    assert any(active[i] != active[j] for i, j in want) and _pairs(nb_start, nb_j) == want

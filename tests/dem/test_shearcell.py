@@ -111,8 +111,8 @@ def plane_shear_stress(sheared: S.ShearCell, heights) -> np.ndarray:
         f, tq = np.zeros((n, 3)), np.zeros((n, 3))
         S.compute_forces(x, a["vp"], a["wp"], f, tq, a["rad"], a["mass"], a["kind"], start,
                          j[crossing][order].copy(), a["nb_slot"][crossing][order].copy(), a["ph"].copy(),
-                         a["pfree"].copy(), a["wslot"].copy(), a["wph"].copy(), a["wfree"].copy(), a["nfree"].copy(),
-                         a["pp"], a["pw"], a["pl"], c, np.zeros(S.INST_SIZE))
+                         a["pfree"].copy(), a["wslot"].copy(), a["wph"].copy(), a["wfree"].copy(), a["cnt"].copy(),
+                         a["pp"], a["pw"], a["pl"], a["sim"], a["g"], c, np.zeros(S.INST_SIZE))
         above = (x[:, 1] - y0) % ly < 0.5 * ly
         out.append(f[above, 0].sum() / lx)
     return np.array(out)
@@ -143,12 +143,14 @@ def test_a_sheared_packing_carries_a_uniform_shear_stress_across_the_boundary_an
     assert overall == pytest.approx(np.mean(virial), rel=0.03)
 
 
-def _pair_run(dashpot_velocity: str, steps: int = 60):
-    """Two discs of the test scene (hopper.dem.scene) colliding obliquely, spinning, in free space: stepped by the
-    scene's shear cell (at rest, far from its boundaries) and by the hopper's System with the same integrator
-    option. Returns (cell, system) after `steps` steps, through the collision."""
+def _pair_run(dashpot_velocity: str, steps: int = 60, **contact):
+    """Two discs of the test scene (hopper.dem.scene; its [contact] updated by `contact`) colliding obliquely,
+    spinning, in free space: stepped by the scene's shear cell (at rest, far from its boundaries) and by the
+    hopper's System with the same integrator option. Returns (cell, system) after `steps` steps, through the
+    collision."""
     data = copy.deepcopy(SCENE)
     data["run"]["dashpot_velocity"] = dashpot_velocity
+    data["contact"].update(contact)
     sc = scene_from_dict(data)
     x = np.array([[9.5, 10.0, 0.0], [10.42, 10.26, 0.0]])
     v = np.array([[0.4, 0.1, 0.0], [-0.4, -0.05, 0.0]])
@@ -172,11 +174,24 @@ def _pair_run(dashpot_velocity: str, steps: int = 60):
 def test_the_shear_cell_steps_with_the_integrator_of_its_scene(dashpot_velocity):
     """The shear cell of a scene is stepped as the hopper steps that scene: with run.dashpot_velocity = "half_step"
     (LAMMPS's convention) the dashpots and histories see the half-step velocity in both, by default the predicted
-    one. Through a collision the two conventions part by far more than the two engines do (the collision's
-    velocities differ at O(dt), the engines at rounding)."""
+    one: the same step functions and the same contact loop, so the same trajectory to the last bit, while through a
+    collision the two conventions part at O(dt)."""
     cell, hopper = _pair_run(dashpot_velocity)
     other, _ = _pair_run("half_step" if dashpot_velocity == "predicted" else "predicted")
-    scale = np.abs(hopper.arrays["v"]).max()
     for k in ("x", "v", "w"):
-        assert cell.a[k] == pytest.approx(hopper.arrays[k], rel=1e-12, abs=1e-12 * scale)
-    assert np.abs(other.a["v"] - cell.a["v"]).max() > 1e-6 * scale
+        assert np.array_equal(cell.a[k], hopper.arrays[k]), k
+    assert np.abs(other.a["v"] - cell.a["v"]).max() > 1e-6 * np.abs(cell.a["v"]).max()
+
+
+@pytest.mark.parametrize("option", [{"torque_arm": "contact_point"}, {"tangential_history": "rotated"},
+                                    {"dashpot_onset": "plain"}, {"friction_limit": "absolute"},
+                                    {"rolling_friction": 0.1}])
+def test_a_contact_option_reaches_the_hopper_and_the_shear_cell_alike(option):
+    """A [contact] option of the scene changes the collision, and changes it the same in the hopper and in the
+    shear cell (one contact loop, hopper.dem.integrate.pair_forces): the two stay identical to the last bit."""
+    cell, hopper = _pair_run("predicted", **option)
+    plain, plain_hopper = _pair_run("predicted")
+    for k in ("x", "v", "w"):
+        assert np.array_equal(cell.a[k], hopper.arrays[k]), k
+    assert not np.array_equal(cell.a["w"], plain.a["w"]) and not np.array_equal(hopper.arrays["w"],
+                                                                               plain_hopper.arrays["w"])
