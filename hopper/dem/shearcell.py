@@ -17,7 +17,8 @@ and the integrator of its scene:
 * **wall** (`le = False`): periodic in x (and z); a flat plane at y = 0 with the scene's wall law below, and on top
   either a frictionless piston plane at y = L_y (for compaction) or a rigid plate of frozen particles (`kind` 1;
   hopper.dem.cells.FROZEN, of mass hopper.dem.integrate.RIGID_MASS and zero inverse mass and inertia, so that the
-  hopper's step moves them at their velocity) moving at `plate_vx`, whose lower face carries the load. The layer is sheared along the wall.
+  hopper's step moves them at their velocity) moving at the plate velocity, whose lower face carries the load. The
+  layer is sheared along the wall.
 
 **Normal stress control** (servo). The cell height follows ε̇ = clip(G (σ − σ*)/σ*, ±ε̇_max): every free particle's
 y (all coordinates in the isotropic mode) is scaled by s = 1 + ε̇ dt about y = 0 and so is L_y (the plate is shifted
@@ -195,6 +196,7 @@ def _wall_contact(law, i, q, d, ny, x, v, w, f, tq, rad, mass, wslot, wph, wfree
     tq[i, 1] += ty
     tq[i, 2] += tz + ri * (ny * ftx)
     return True, fx, fy, fz
+
 
 @nb.njit(cache=True, fastmath=True)
 def compute_forces(x, v, w, f, tq, rad, mass, kind, nb_start, nb_j, nb_slot, ph, pfree, wslot, wph, wfree, cnt,

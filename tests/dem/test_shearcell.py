@@ -13,6 +13,7 @@ from hopper.dem import calibrate as C
 from hopper.dem import shearcell as S
 from hopper.dem.scene import scene_from_dict
 from hopper.dem.system import System
+from hopper.errors import SolverFailure
 
 from .conftest import DENSITY, law, pair_dt
 from .test_calibrate import SCENE, compacted, scene
@@ -195,3 +196,35 @@ def test_a_contact_option_reaches_the_hopper_and_the_shear_cell_alike(option):
         assert np.array_equal(cell.a[k], hopper.arrays[k]), k
     assert not np.array_equal(cell.a["w"], plain.a["w"]) and not np.array_equal(hopper.arrays["w"],
                                                                                plain_hopper.arrays["w"])
+
+
+def test_a_disc_rebounds_from_the_rigid_plate_with_the_restitution_of_the_law():
+    """A plate particle (wall cell, ShearCell.freeze_top) is a rigid body: it keeps its velocity exactly, and a free
+    disc hitting it head-on sees the reduced mass m* = m of its own (hopper.dem.integrate.RIGID_MASS), so that it
+    rebounds with ε times its speed, ε the law's restitution (eq. 13.1 with m_p = 2 m*; docs/reference.md §11)
+    to the O(dt) of 50 steps a collision."""
+    lw = law(stiffness=1.0e4, restitution=0.5, friction=0.4)
+    dt = pair_dt(2, lw)
+    plate_vx, v0 = 0.02, 0.1
+    cell = S.ShearCell(2, np.array([[5.0, 5.4, 0.0], [5.0, 4.35, 0.0]]), np.full(2, 0.5), DENSITY, lw, lw, dt, 0.1,
+                       (10.0, 6.0, 1.0), le=False)
+    assert cell.freeze_top(1.0) == 1 and cell.a["kind"].tolist() == [1, 0]
+    cell.set_plate_velocity(plate_vx)
+    cell.a["v"][1] = (plate_vx, v0, 0.0)  # no tangential slip: a head-on collision
+    cell.refresh()
+    steps = int(3 * 0.15 / v0 / dt)  # approach, contact and part
+    x_plate = cell.a["x"][0].copy()
+    for _ in range(steps):
+        x_plate[0] += dt * plate_vx
+    cell.advance(steps)
+    assert cell.a["v"][0].tolist() == [plate_vx, 0.0, 0.0] and np.array_equal(cell.a["x"][0], x_plate)
+    assert cell.a["v"][1, 1] == pytest.approx(-0.5 * v0, rel=0.02)
+
+
+def test_a_cell_narrower_than_three_neighbour_ranges_is_refused():
+    """Along a periodic axis the 3-cell stencil needs three distinct cells (hopper.dem.cells.MIN_PERIODIC_CELLS): a
+    box of 2.5 across holds two cells of 2 R + skin = 1.1, and is refused rather than pairing twice."""
+    lw = law(stiffness=1.0e4, restitution=0.5, friction=0.4)
+    with pytest.raises(SolverFailure, match="narrower than three neighbour ranges"):
+        S.ShearCell(2, np.array([[0.5, 0.5, 0.0], [1.5, 5.0, 0.0]]), np.full(2, 0.5), DENSITY, lw, lw, 1e-3, 0.1,
+                    (2.5, 10.0, 1.0), le=True)
