@@ -4,14 +4,19 @@ through the top re-enters at the bottom with v_x − U, and a pair seen through 
 same pair inside the box in the same affine flow (Lees & Edwards 1972), and a sheared packing carries the same shear
 stress across the boundary as across any plane inside. Small systems built directly, reduced units
 (tests/dem/conftest.py); the calibration's sheared packings are tested in tests/dem/test_calibrate.py."""
+import copy
+
 import numpy as np
 import pytest
 
 from hopper.dem import calibration_cells as C
 from hopper.dem import shearcell as S
+from hopper.dem.scene import scene_from_dict
+from hopper.dem.system import System
+from hopper.errors import SolverFailure
 
 from .conftest import DENSITY, law, pair_dt
-from .test_calibrate import compacted, scene
+from .test_calibrate import SCENE, compacted, scene
 
 BOX = (10.0, 10.0, 1.0)
 RATE = 0.1  # γ̇: U = γ̇ L_y = 1.0
@@ -107,8 +112,8 @@ def plane_shear_stress(sheared: S.ShearCell, heights) -> np.ndarray:
         f, tq = np.zeros((n, 3)), np.zeros((n, 3))
         S.compute_forces(x, a["vp"], a["wp"], f, tq, a["rad"], a["mass"], a["kind"], start,
                          j[crossing][order].copy(), a["nb_slot"][crossing][order].copy(), a["ph"].copy(),
-                         a["pfree"].copy(), a["wslot"].copy(), a["wph"].copy(), a["wfree"].copy(), a["nfree"].copy(),
-                         a["pp"], a["pw"], a["pl"], c, np.zeros(S.INST_SIZE))
+                         a["pfree"].copy(), a["wslot"].copy(), a["wph"].copy(), a["wfree"].copy(), a["cnt"].copy(),
+                         a["pp"], a["pw"], a["pl"], a["sim"], a["g"], c, np.zeros(S.INST_SIZE))
         above = (x[:, 1] - y0) % ly < 0.5 * ly
         out.append(f[above, 0].sum() / lx)
     return np.array(out)
@@ -137,3 +142,89 @@ def test_a_sheared_packing_carries_a_uniform_shear_stress_across_the_boundary_an
     for y_mean, y_error in zip(mean, error):
         assert abs(y_mean - overall) < 3 * y_error and abs(y_mean / overall - 1) < 0.04, (mean, error)
     assert overall == pytest.approx(np.mean(virial), rel=0.03)
+
+
+def _pair_run(dashpot_velocity: str, steps: int = 60, **contact):
+    """Two discs of the test scene (hopper.dem.scene; its [contact] updated by `contact`) colliding obliquely,
+    spinning, in free space: stepped by the scene's shear cell (at rest, far from its boundaries) and by the
+    hopper's System with the same integrator option. Returns (cell, system) after `steps` steps, through the
+    collision."""
+    data = copy.deepcopy(SCENE)
+    data["run"]["dashpot_velocity"] = dashpot_velocity
+    data["contact"].update(contact)
+    sc = scene_from_dict(data)
+    x = np.array([[9.5, 10.0, 0.0], [10.42, 10.26, 0.0]])
+    v = np.array([[0.4, 0.1, 0.0], [-0.4, -0.05, 0.0]])
+    rad = np.array([0.5, 0.45])
+    dt = pair_dt(2, sc.particle_law)
+    cell = S.ShearCell.of_scene(sc, x, rad, dt, (20.0, 20.0, 1.0), le=True)
+    cell.a["v"][:] = v
+    cell.a["w"][:, 2] = (3.0, -1.0)
+    cell.refresh()
+    hopper = System.create(2, x, rad, sc.density, [], sc.particle_law, sc.wall_law, dt, np.zeros(3), [-1.0] * 3,
+                           [21.0] * 3, sc.run["skin"], velocities=v,
+                           half_step=sc.run["dashpot_velocity"] == "half_step")
+    hopper.arrays["w"][:, 2] = (3.0, -1.0)
+    hopper.refresh()
+    cell.advance(steps)
+    hopper.advance(steps)
+    return cell, hopper
+
+
+@pytest.mark.parametrize("dashpot_velocity", ["predicted", "half_step"])
+def test_the_shear_cell_steps_with_the_integrator_of_its_scene(dashpot_velocity):
+    """The shear cell of a scene is stepped as the hopper steps that scene: with run.dashpot_velocity = "half_step"
+    (LAMMPS's convention) the dashpots and histories see the half-step velocity in both, by default the predicted
+    one: the same step functions and the same contact loop, so the same trajectory to the last bit, while through a
+    collision the two conventions part at O(dt)."""
+    cell, hopper = _pair_run(dashpot_velocity)
+    other, _ = _pair_run("half_step" if dashpot_velocity == "predicted" else "predicted")
+    for k in ("x", "v", "w"):
+        assert np.array_equal(cell.a[k], hopper.arrays[k]), k
+    assert np.abs(other.a["v"] - cell.a["v"]).max() > 1e-6 * np.abs(cell.a["v"]).max()
+
+
+@pytest.mark.parametrize("option", [{"torque_arm": "contact_point"}, {"tangential_history": "rotated"},
+                                    {"dashpot_onset": "plain"}, {"friction_limit": "absolute"},
+                                    {"rolling_friction": 0.1}])
+def test_a_contact_option_reaches_the_hopper_and_the_shear_cell_alike(option):
+    """A [contact] option of the scene changes the collision, and changes it the same in the hopper and in the
+    shear cell (one contact loop, hopper.dem.integrate.pair_forces): the two stay identical to the last bit."""
+    cell, hopper = _pair_run("predicted", **option)
+    plain, plain_hopper = _pair_run("predicted")
+    for k in ("x", "v", "w"):
+        assert np.array_equal(cell.a[k], hopper.arrays[k]), k
+    assert not np.array_equal(cell.a["w"], plain.a["w"]) and not np.array_equal(hopper.arrays["w"],
+                                                                               plain_hopper.arrays["w"])
+
+
+def test_a_disc_rebounds_from_the_rigid_plate_with_the_restitution_of_the_law():
+    """A plate particle (wall cell, ShearCell.freeze_top) is a rigid body: it keeps its velocity exactly, and a free
+    disc hitting it head-on sees the reduced mass m* = m of its own (hopper.dem.integrate.RIGID_MASS), so that it
+    rebounds with ε times its speed, ε the law's restitution (eq. 13.1 with m_p = 2 m*; docs/reference.md §11)
+    to the O(dt) of 50 steps a collision."""
+    lw = law(stiffness=1.0e4, restitution=0.5, friction=0.4)
+    dt = pair_dt(2, lw)
+    plate_vx, v0 = 0.02, 0.1
+    cell = S.ShearCell(2, np.array([[5.0, 5.4, 0.0], [5.0, 4.35, 0.0]]), np.full(2, 0.5), DENSITY, lw, lw, dt, 0.1,
+                       (10.0, 6.0, 1.0), le=False)
+    assert cell.freeze_top(1.0) == 1 and cell.a["kind"].tolist() == [1, 0]
+    cell.set_plate_velocity(plate_vx)
+    cell.a["v"][1] = (plate_vx, v0, 0.0)  # no tangential slip: a head-on collision
+    cell.refresh()
+    steps = int(3 * 0.15 / v0 / dt)  # approach, contact and part
+    x_plate = cell.a["x"][0].copy()
+    for _ in range(steps):
+        x_plate[0] += dt * plate_vx
+    cell.advance(steps)
+    assert cell.a["v"][0].tolist() == [plate_vx, 0.0, 0.0] and np.array_equal(cell.a["x"][0], x_plate)
+    assert cell.a["v"][1, 1] == pytest.approx(-0.5 * v0, rel=0.02)
+
+
+def test_a_cell_narrower_than_three_neighbour_ranges_is_refused():
+    """Along a periodic axis the 3-cell stencil needs three distinct cells (hopper.dem.cells.MIN_PERIODIC_CELLS): a
+    box of 2.5 across holds two cells of 2 R + skin = 1.1, and is refused rather than pairing twice."""
+    lw = law(stiffness=1.0e4, restitution=0.5, friction=0.4)
+    with pytest.raises(SolverFailure, match="narrower than three neighbour ranges"):
+        S.ShearCell(2, np.array([[0.5, 0.5, 0.0], [1.5, 5.0, 0.0]]), np.full(2, 0.5), DENSITY, lw, lw, 1e-3, 0.1,
+                    (2.5, 10.0, 1.0), le=True)
