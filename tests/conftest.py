@@ -3,14 +3,15 @@ run is reproducible; locally they explore new examples and keep the failures in 
 import os
 import re
 import shutil
+import signal
 from pathlib import Path
 
 import pytest
 from hypothesis import settings
 
 # Until the radial kernels compiled ahead of time are built here, the suite runs on numba's dispatchers: no test's
-# command then waits on that module's first build (8-20 s, one process at a time), which on a fresh machine made the
-# Ctrl-C tests' signals miss. tests/stress/test_kernels.py builds and checks the module itself.
+# command then waits on that module's first build (8-20 s, one process at a time). tests/stress/test_kernels.py
+# builds and checks the module itself.
 from hopper.stress import aot  # noqa: E402  (imports neither numba nor the module)
 
 if not aot.is_built():
@@ -20,6 +21,12 @@ import hopper  # noqa: E402
 from hopper import __version__, kernel_sources
 from hopper.dem.lammps import available as lammps_available
 from hopper.units import UNITS, allowed
+
+# The Ctrl-C tests send SIGINT to the suite's own process and to the commands it starts. A suite started as a
+# background job of a shell without job control (`(cmd &)`, nohup in a subshell) inherits SIGINT ignored, and so would
+# its commands: every Ctrl-C test then fails (seen in a fresh venv, 2026-12-20). The suite takes Ctrl-C as Python does.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 settings.register_profile("ci", derandomize=True, print_blob=True)
 if os.environ.get("CI") == "true":

@@ -6,7 +6,7 @@ import pytest
 
 from hopper.crosscheck import points, sweep
 from hopper.crosscheck.engines import EngineChoice, choose
-from hopper.dem.lammps import LammpsMissing, available
+from hopper.dem.lammps import LammpsMissing
 from hopper.dem.measure import read_fields_csv
 from hopper.dem.scene import scene_from_dict
 from hopper.dem.simulate import DemRunFailed
@@ -66,7 +66,6 @@ def test_each_point_is_handed_the_engine_its_size_takes(tmp_path, monkeypatch):
 
 @pytest.mark.slow
 @pytest.mark.lammps
-@pytest.mark.skipif(not available(), reason="needs the lammps extra (pip install 'hopper[lammps]')")
 def test_a_point_run_in_lammps_is_measured_and_named(tmp_path):
     """A quick swept point in LAMMPS gives the same record as an in-house run would: a rate, an index, a flow
     pattern, the fields (for the velocity profile), and the engine in its source."""
