@@ -42,7 +42,7 @@ def test_default_is_the_recommended_rate_with_its_band_and_the_models_beside_it(
 
 
 def test_inside_the_evidence_and_a_users_k():
-    """The φ = 35.5° DEM cone at D/d = 8 is covered (Johanson, 10.6 % RMS, docs/crosscheck.md); a k of 1.2 is not
+    """The φ = 35.5° DEM cone at D/d = 8 is covered (Johanson, 9.1 % RMS, docs/crosscheck.md); a k of 1.2 is not
     the evidence's, and the rate of every continuum model follows the k given."""
     args = ("--phi", "35.45", "--phi-w", "16.7", "--outlet", "0.024", "--particle-diameter", "0.003", "--json")
     covered = json.loads(run(*args).output)["recommended"]
