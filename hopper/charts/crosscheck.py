@@ -17,7 +17,8 @@ from hopper.flow.measured import MeasuredPoint
 
 
 def _dem_label(summary: dict) -> str:
-    return f"DEM ({summary['scene']}; hopper engine)"
+    """What the chart's points are: DEM, of which scene, from which engine (the summary's `engine`)."""
+    return f"DEM ({summary['scene']}; engine: {summary.get('engine', 'hopper')})"
 
 
 def _dress(figure: Figure, ax, summary: dict, xlabel: str, ylabel: str, title: str) -> None:
@@ -186,3 +187,42 @@ def save_sweep_charts(summary: dict, fields: dict, output: str) -> None:
     drawn = {t: f for t, f in fields.items() if f is not None}
     if drawn:
         save_figure(fields_figure(summary, drawn), os.path.join(output, "fields.png"))
+
+
+def outlets_figure(summary: dict) -> Figure:
+    """A sweep over outlets (hopper.crosscheck.outlets): V/√(g D) of the DEM (the seeds' mean with its error) against
+    D/d per half-angle, Beverloo's form fitted to it, C_∞ (1 − k d/D)^n, and C_∞ itself, the DEM's D/d → ∞ limit,
+    beside each continuum model's value there (markers at the right edge)."""
+    symbol = "B" if summary["geometry"] == "wedge" else "D"
+    figure = Figure(figsize=(8.0, 5.0), layout="constrained")
+    ax = figure.subplots()
+    colours = itertools.cycle(f"C{i}" for i in range(10))
+    top = max(summary["outlets"]) * 1.15
+    for fit, colour in zip(summary["fits"], colours):
+        t = fit["half_angle"]
+        pts = [p for p in summary["points"] if p["half_angle"] == t and p["dimensionless_discharge"] is not None]
+        ax.errorbar([p["outlet_ratio"] for p in pts], [p["dimensionless_discharge"] for p in pts],
+                    yerr=[p["dimensionless_discharge_error"] or 0.0 for p in pts], fmt="o", color=colour, capsize=3,
+                    label=f"DEM {t:g}° ({'/'.join(fit['flow_patterns'])} flow)")
+        if fit["c_infinity"] is None:
+            continue
+        r = np.linspace(max(fit["beverloo_k"] * 1.05, min(summary["outlets"]) * 0.8), top, 200)
+        ax.plot(r, fit["c_infinity"] * np.clip(1.0 - fit["beverloo_k"] / r, 0.0, None) ** fit["exponent"],
+                color=colour, lw=1.2, label=f"fit {t:g}°: C_∞ = {fit['c_infinity']:.3f} ± {fit['c_infinity_error']:.3f}, "
+                                          f"k = {fit['beverloo_k']:.2f} ± {fit['beverloo_k_error']:.2f}")
+        ax.axhline(fit["c_infinity"], color=colour, ls=":", lw=1.0)
+        for (model, limit), marker in zip(fit["continuum_limits"].items(), "v^<>"):
+            if limit["value"] is not None:
+                ax.plot([top], [limit["value"]], marker=marker, color=colour, mfc="none", ls="none",
+                        label=f"{model} as {symbol}/d → ∞, {t:g}°")
+    ax.set_xlim(0.0, top * 1.03)
+    ax.legend(fontsize="x-small", ncol=2)
+    _dress(figure, ax, summary, f"outlet size {symbol}/d (particle diameters)", f"V/√(g {symbol})",
+           f"Discharge against outlet size: DEM and Beverloo's form fitted (φ = {summary['material']['phi']:.1f}°, "
+           f"φ_w = {summary['material']['phi_w']:.1f}°)")
+    return figure
+
+
+def save_outlet_charts(summary: dict, output: str) -> None:
+    """The chart of a sweep over outlets in its directory `output`: outlets.png (outlets_figure)."""
+    save_figure(outlets_figure(summary), os.path.join(output, "outlets.png"))

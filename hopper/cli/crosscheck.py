@@ -211,7 +211,7 @@ def crosscheck(scene_file: str, half_angles: str, outlets: str | None, jobs: int
 
     DEM points are DEM results, not measurements. Exit status: 0 done; 2 bad input; 130 interrupted (rerun the same
     command to resume: finished points are kept, running ones resume from their checkpoints)."""
-    from hopper.charts.crosscheck import save_sweep_charts
+    from hopper.charts.crosscheck import save_outlet_charts, save_sweep_charts
     from hopper.cli import progress
     from hopper.cli.calibrate import calibrate_with_progress
     from hopper.crosscheck.outlets import run_outlet_sweep
@@ -229,7 +229,7 @@ def crosscheck(scene_file: str, half_angles: str, outlets: str | None, jobs: int
                   on_point=shown.point, seeds=seeds, scheduler=scheduler, engines=engines)
     try:
         summary = (run_sweep(scene_file, angles, output, charts=save_sweep_charts, **common) if ratios is None
-                   else run_outlet_sweep(scene_file, angles, ratios, output, **common))
+                   else run_outlet_sweep(scene_file, angles, ratios, output, charts=save_outlet_charts, **common))
     except KeyboardInterrupt:
         shown.close()
         interrupted(f"; run the same command to resume (finished points are in {output})")

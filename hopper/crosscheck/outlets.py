@@ -149,9 +149,11 @@ def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Seq
                      jobs: int = 1, quick: bool = False, calibration_file: str | None = None,
                      progress: Callable[[str], None] | None = None, calibrator: Callable | None = None,
                      on_point: Callable[[int, int], None] | None = None, seeds: int | None = None,
-                     scheduler=None, engines: EngineChoice | None = None) -> dict:
+                     scheduler=None, engines: EngineChoice | None = None,
+                     charts: Callable[[dict, str], None] | None = None) -> dict:
     """The sweep over outlet sizes (module docstring) with hopper.crosscheck.sweep's directory, resume, seeds,
-    executors and engines (hopper.crosscheck.engines: the large outlets may run in LAMMPS); returns the summary (also summary.json, and points.csv with a row per half-angle and outlet)."""
+    executors and engines (hopper.crosscheck.engines: the large outlets may run in LAMMPS); returns the summary;
+    charts(summary, output) writes its chart (hopper.charts.crosscheck.save_outlet_charts; None: no chart) (also summary.json, and points.csv with a row per half-angle and outlet)."""
     say = progress or (lambda msg: None)
     half_angles = sweep.check_half_angles(half_angles)
     outlets = check_outlets(outlets)
@@ -183,6 +185,8 @@ def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Seq
     sweep.check_finite(summary)
     files.write_text(os.path.join(output, "points.csv"), outlet_points_csv(pts), "points.csv")
     sweep.write_json(os.path.join(output, "summary.json"), summary, "summary.json")
+    if charts is not None:
+        charts(summary, output)
     return summary
 
 

@@ -325,7 +325,7 @@ def run_sweep(scene_file: str, half_angles: Sequence[float], output: str, jobs: 
 
 #: what a sweep directory holds (module docstring): a non-empty directory without sweep.json is someone else's
 OUTPUTS = ("sweep.json", "calibration.json", "points.csv", "summary.json", "index.png", "discharge.png", "fields.png",
-           "profiles.png")
+           "profiles.png", "outlets.png")
 
 
 def check_output_directory(output: str, inputs: Sequence[str | None]) -> None:
