@@ -150,8 +150,8 @@ def format_outlet_summary(s: dict, output: str, markdown: bool = False) -> str:
                      f"{f['c_infinity_error']:.3f}, k = {f['beverloo_k']:.2f} ± {f['beverloo_k_error']:.2f} "
                      f"(χ²/dof {f['reduced_chi_squared']:.2g}, {f['points_fitted']} points); the models as D/d → ∞: "
                      f"{models}")
-    lines.append(f"wrote {os.path.join(output, 'points.csv')} and summary.json (this invocation: "
-                 f"{s['wall_time']:.0f} s); measured on {s['machine']}, {s['date']}")
+    lines.append(f"wrote {os.path.join(output, 'points.csv')}, summary.json and outlets.png (this invocation: "
+                 f"{s['wall_time']:.0f} s). Measured on {s['machine']}, {s['date']}.")
     if markdown:
         lines = [("* " + line if line and not line.startswith("|") else line) for line in lines]
     return "\n".join(lines)

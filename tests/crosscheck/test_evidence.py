@@ -62,7 +62,7 @@ def test_the_size_term_closes_most_of_the_continuum_models_gap_at_d_over_d_8(row
     """At D/d = 8 the factor (1 − 1.5/8)^(5/2) = 0.59 takes mcjs from 88 % too fast to within 15 % in the φ = 23.6°
     cone (the DEM evidence, docs/crosscheck.md)."""
     mcjs = {r["size_term"]: r["rms_relative_error"] for r in rows
-            if r["model"] == "mcjs" and r["flow_pattern"] == "mass" and r["phi"] == 23.56}
+            if r["model"] == "mcjs" and r["flow_pattern"] == "mass" and "-o cone3 " in r["source"]}
     assert mcjs["off"] > 0.8 and mcjs["on"] < 0.15
 
 
