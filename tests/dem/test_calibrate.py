@@ -221,7 +221,10 @@ def test_wall_friction_rises_with_the_wall_material_and_is_capped_by_the_bulk(wa
     """φ_w rises with μ_w. Walls much smoother than the material (μ* = 0.5 discs: σ_xy/σ_yy ≈ 0.28 in the bulk)
     let the layer slide on them, every wall contact at its Coulomb limit, so φ_w = arctan μ_w and the wall yield
     locus passes through the origin; a wall rougher than the material (μ_w = 1) does not let it slide, and φ_w stays
-    far below arctan μ_w = 45°, set by the layer's own strength."""
+    far below arctan μ_w = 45°, set by the layer's own strength. The rough wall's slip at one load is chaotic: over
+    fill seeds 2-4, before and after the shear cell moved onto the hopper's kernel (2026-12-20), single loads slipped
+    0.15-0.92 and the mean over the loads 0.22-0.58 (φ_w 7.2-13.6°), so the layer is judged by its mean slip against
+    the package's sliding criterion (MIN_SLIP), not by one load."""
     smooth, less, rough = walls[0.05], walls[0.15], walls[1.0]
     assert less.phi_w > smooth.phi_w + 3 * math.hypot(smooth.phi_w_error, less.phi_w_error)
     for mu_w, wall in ((0.05, smooth), (0.15, less)):
@@ -229,7 +232,7 @@ def test_wall_friction_rises_with_the_wall_material_and_is_capped_by_the_bulk(wa
         assert wall.through_origin
         assert min(load.slip for load in wall.loads) > 0.8
     assert rough.phi_w < 25.0
-    assert max(load.slip for load in rough.loads) < 0.5
+    assert sum(load.slip for load in rough.loads) / len(rough.loads) < results.MIN_SLIP
     assert "does not slide" in results.wall_message(rough) and results.wall_message(smooth) == ""
 
 
