@@ -5,10 +5,10 @@
   measurements, so a point's numbers agree with the in-house engine's within their errors (tests/dem);
 * auto: LAMMPS on N ranks for a scene of more than `--lammps-above` particles, the in-house engine below.
 
-The in-house engine is faster than LAMMPS on one core (1.3 times in discharge, docs/benchmarks.md), so LAMMPS only pays with
-several ranks on one point: `auto` with N = 1 is the in-house engine everywhere, and `auto` without the `lammps`
-extra installed runs the in-house engine and says so. A LAMMPS point starts from the fill again after an interrupt
-(it writes no checkpoint); its deck is kept beside the point's file (points/NAME.lmp).
+The in-house engine is faster than LAMMPS on one core (1.3 times in discharge, docs/benchmarks.md), so LAMMPS
+only pays with several ranks on one point: `auto` with N = 1 is the in-house engine everywhere, and `auto` without
+the `lammps` extra installed runs the in-house engine and says so. A LAMMPS point starts from the fill again after
+an interrupt (it writes no checkpoint); its deck is kept beside the point's file (points/NAME.lmp).
 """
 from __future__ import annotations
 
@@ -21,6 +21,11 @@ ENGINES = ("hopper", "lammps", "auto")
 LAMMPS_ABOVE = 20000
 """Particles above which `--engine auto` runs a point in LAMMPS (a choice: the sweeps of docs/crosscheck.md hold
 600–13,000 particles at 8 d, a cone at D/d = 16 about 20,000 at 15°)."""
+
+
+def mpi_ranks(ranks: int) -> str:
+    """'1 MPI rank', 'N MPI ranks': how a choice and a point's source count LAMMPS's ranks."""
+    return f"{ranks} MPI rank{'s' if ranks > 1 else ''}"
 
 
 @dataclass(frozen=True)
@@ -36,7 +41,7 @@ class EngineChoice:
         """The choice in words (a summary's `engine`)."""
         if self.engine == "hopper":
             return "hopper"
-        ranks = f"LAMMPS on {self.ranks} MPI rank{'s' if self.ranks > 1 else ''}"
+        ranks = f"LAMMPS on {mpi_ranks(self.ranks)}"
         if self.engine == "lammps":
             return ranks
         return (f"auto: {ranks} above {self.lammps_above} particles, hopper below" if self.ranks > 1

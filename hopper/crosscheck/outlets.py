@@ -152,8 +152,9 @@ def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Seq
                      scheduler=None, engines: EngineChoice | None = None,
                      charts: Callable[[dict, str], None] | None = None) -> dict:
     """The sweep over outlet sizes (module docstring) with hopper.crosscheck.sweep's directory, resume, seeds,
-    executors and engines (hopper.crosscheck.engines: the large outlets may run in LAMMPS); returns the summary;
-    charts(summary, output) writes its chart (hopper.charts.crosscheck.save_outlet_charts; None: no chart) (also summary.json, and points.csv with a row per half-angle and outlet)."""
+    executors and engines (hopper.crosscheck.engines: the large outlets may run in LAMMPS); returns the summary
+    (also summary.json, and points.csv with a row per half-angle and outlet); charts(summary, output) writes its
+    chart (hopper.charts.crosscheck.save_outlet_charts; None: no chart)."""
     say = progress or (lambda msg: None)
     half_angles = sweep.check_half_angles(half_angles)
     outlets = check_outlets(outlets)

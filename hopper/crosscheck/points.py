@@ -77,12 +77,13 @@ def run_point(scene_data: dict, checkpoint: str, engine: str = "hopper", ranks: 
 
     scene = scene_from_dict(scene_data)
     if engine == "lammps":
+        from hopper.crosscheck.engines import mpi_ranks
         from hopper.dem.lammps_engine import run_scene
 
         with _ctrl_c_while_running():
             dem, fields = run_scene(scene, checkpoint.removesuffix(".checkpoint.npz") + ".lmp", ranks)
         return {"dem": dem, "fields_csv": None if fields is None else fields_csv(fields), "note": "",
-                "engine": f"LAMMPS engine on {ranks} MPI rank{'s' if ranks > 1 else ''}"}
+                "engine": f"LAMMPS engine on {mpi_ranks(ranks)}"}
     note = ""
     sim = None
     with _ctrl_c_while_running():

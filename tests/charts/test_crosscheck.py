@@ -26,5 +26,5 @@ def test_the_outlet_chart_draws_the_fit_through_the_points_towards_its_limit():
     assert np.allclose(v, 1.6 * (1 - 1.4 / r) ** 1.5) and v[-1] < 1.6 and v[-1] > 0.85 * 1.6
     limit = next(line for line in ax.get_lines() if line.get_linestyle() == ":")
     assert limit.get_ydata()[0] == pytest.approx(1.6, rel=1e-6)
-    assert ax.figure._suptitle.get_text() == "DEM (a slot; engine: hopper)"
+    assert ax.figure.get_suptitle() == "DEM (a slot; engine: hopper)"
     assert "DEM 20° (mass flow)" in [t.get_text() for t in ax.get_legend().texts]
