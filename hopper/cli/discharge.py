@@ -5,19 +5,6 @@ from hopper.cli import options as opt
 from hopper.cli.app import bench, emit, main
 
 
-def format_recommendation(rec, unit: str) -> list[str]:
-    """The recommended rate, its band and what it rests on (hopper.flow.recommend.Recommendation), as text lines."""
-    if rec.model is None:
-        return [f"recommended: none ({rec.reason})"]
-    lo, hi = rec.band
-    lines = [f"recommended: {rec.model} {rec.mass_flow_rate:.4g} {unit}, band {lo:.4g}–{hi:.4g} {unit} "
-             f"(± {100 * rec.relative_error:.1f} %)" + ("" if rec.covered else ", outside the evidence"),
-             f"  {rec.reason}"]
-    lines += [f"  evidence: {e.kind}, {e.flow_pattern} flow, {e.points_scored} points, RMS "
-              f"{100 * e.rms_relative_error:.1f} %: {e.source}" for e in rec.evidence]
-    return lines
-
-
 def flow_pattern_of(geometry: str, phi: float, phi_w: float, half_angle: float, outlet: float,
                     density: float) -> tuple[str, dict]:
     """(model, result) of `hopper design`'s flow-pattern step (hopper.design.flow_pattern) for this hopper."""
@@ -54,7 +41,7 @@ def discharge_command(geometry, phi, phi_w, half_angle, outlet, density, particl
                   density=density, particle_diameter=particle_diameter, annulus_k=annulus_k)
     plane = geometry == "wedge"
     if model == "recommended":
-        from hopper.flow.recommend import recommended_discharge
+        from hopper.flow.recommend import format_recommendation, recommended_discharge
         from hopper.validation import bulk_density, length
 
         check_inputs(geometry, phi, phi_w, half_angle)  # before the flow pattern, so that bad input names its option

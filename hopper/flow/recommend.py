@@ -239,3 +239,15 @@ def recommended_discharge(flow_pattern: str, uncertain: bool = False, **kwargs) 
     results = [discharge(model, **kwargs) for model in models_for(flow_pattern)]
     return results, recommend(results, flow_pattern, uncertain)
 
+
+def format_recommendation(rec, unit: str) -> list[str]:
+    """The recommended rate, its band and what it rests on (hopper.flow.recommend.Recommendation), as text lines."""
+    if rec.model is None:
+        return [f"recommended: none ({rec.reason})"]
+    lo, hi = rec.band
+    lines = [f"recommended: {rec.model} {rec.mass_flow_rate:.4g} {unit}, band {lo:.4g}–{hi:.4g} {unit} "
+             f"(± {100 * rec.relative_error:.1f} %)" + ("" if rec.covered else ", outside the evidence"),
+             f"  {rec.reason}"]
+    lines += [f"  evidence: {e.kind}, {e.flow_pattern} flow, {e.points_scored} points, RMS "
+              f"{100 * e.rms_relative_error:.1f} %: {e.source}" for e in rec.evidence]
+    return lines

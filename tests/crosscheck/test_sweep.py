@@ -388,7 +388,7 @@ def test_ctrl_c_in_the_sweep_calibration_is_one_line_and_exit_130(tmp_path):
 def test_the_summary_names_the_points_without_a_flow_pattern_and_compares_none_of_them():
     """A clogged point (and a failed one) carry no flow pattern: the summary lists them with their status, the text
     says they are left out of the transition, and no like-with-like row is made for them."""
-    from hopper.cli.crosscheck import format_summary
+    from hopper.crosscheck.text import format_summary
 
 
     base = sweep.base_scene(SCENE, False)

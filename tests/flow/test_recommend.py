@@ -3,8 +3,8 @@ on made-up evidence rows (so that the rule, not the data, is tested) and on the 
 import pytest
 
 from hopper.flow.discharge import discharge
-from hopper.flow.recommend import (HALF_ANGLE_TOLERANCE, PHI_TOLERANCE, EvidenceRow, read_evidence, recommend,
-                                   recommended_discharge)
+from hopper.flow.recommend import (HALF_ANGLE_TOLERANCE, PHI_TOLERANCE, EvidenceRow, format_recommendation,
+                                   read_evidence, recommend, recommended_discharge)
 
 
 def row(model, error, geometry="cone", pattern="mass", phi=30.0, angles=(10.0, 30.0), ratio=8.0, size="on"):
@@ -100,6 +100,17 @@ def test_a_users_k_is_outside_evidence_measured_with_k_1_5():
 def test_no_evidence_no_recommendation():
     rec = recommend(results(), "mass", evidence=[row("mcjs", 0.3, geometry="wedge")])
     assert rec.model is None and rec.band is None and "no evidence" in rec.reason
+    assert format_recommendation(rec, "kg/s") == [f"recommended: none ({rec.reason})"]
+
+
+def test_the_recommendation_as_text_gives_the_band_and_says_when_outside():
+    inside = recommend(results(), "mass", evidence=EVIDENCE)
+    lo, hi = inside.band
+    first = format_recommendation(inside, "kg/s")[0]
+    assert first == (f"recommended: johanson {inside.mass_flow_rate:.4g} kg/s, band {lo:.4g}–{hi:.4g} kg/s (± 10.0 %)")
+    outside = format_recommendation(recommend(results(outlet=0.048), "mass", evidence=EVIDENCE), "kg/s")
+    assert outside[0].endswith("(± 40.0 %), outside the evidence") and "widened" in outside[1]
+    assert outside[2].startswith("  evidence: DEM, mass flow, 5 points, RMS 10.0 %: synthetic")
 
 
 def test_the_package_evidence_on_its_own_sweeps():
