@@ -147,11 +147,11 @@ def _stagnant_wall(phi: float, phi_w: float, half_angle: float) -> tuple[str, st
     else ("funnel", why): f(θ) vanishes inside the hopper, the material next to the wall is stagnant and `mcjs`
     does not apply (docs/reference.md §2.5, §9.4), which is funnel flow whatever the existence criterion says;
     ("undetermined", why) when the field at this half-angle does not converge. The field is the discharge step's
-    (hopper.flow.discharge.radial_field, cached), so `mcjs` does not solve it again."""
-    from hopper.flow.discharge import radial_field
+    (hopper.flow.discharge.radial_field_checked, cached), so `mcjs` does not solve it again."""
+    from hopper.flow.discharge import radial_field_checked
 
     try:
-        zero = radial_field(phi, phi_w, half_angle, "cone").velocity_zero_angle
+        zero = radial_field_checked(phi, phi_w, half_angle, "cone").velocity_zero_angle
     except (NoRadialField, SolverFailure) as exc:
         return "undetermined", f"the radial field at this half-angle could not be solved: {exc}"
     if zero is None:
@@ -178,8 +178,8 @@ def flow_pattern(scene: DesignScene) -> tuple[str, dict]:
     m = scene.material
     model, result = _flow_pattern(scene)
     source = ("given (material.phi_w)" if m.phi_w is not None else
-              f"material.wall_friction at its lowest stress, {m.wall_friction[0][0]:g} kPa (the outlet governs the "
-              "mass-flow limit)")
+              f"material.wall_friction at its lowest stress, {m.wall_friction.points[0][0]:g} kPa (the outlet governs "
+              "the mass-flow limit)")
     return model, {**result, "phi_w": m.wall_angle, "phi_w_source": source}
 
 
@@ -246,7 +246,7 @@ def discharge(scene: DesignScene, pattern: str, uncertain: bool = False) -> tupl
             "results": [], "spread": None, "recommended": None,
             "reason": f"the particles (ρ_s = {m.particle_density:g} kg/m³) are not denser than the fluid (ρ_f = "
                       f"{f.density:g} kg/m³): buoyancy stops them discharging under gravity, no model gives a rate"}
-    found, recommendation = recommended_discharge(pattern, uncertain, geometry=h.geometry, phi=m.phi,
+    found, recommendation = recommended_discharge(pattern, uncertain, checked=True, geometry=h.geometry, phi=m.phi,
                                                   phi_w=m.wall_angle, half_angle=half, outlet=h.outlet,
                                                   density=m.bulk_density, particle_diameter=m.particle_diameter,
                                                   annulus_k=m.annulus_k)
@@ -259,19 +259,10 @@ def discharge(scene: DesignScene, pattern: str, uncertain: bool = False) -> tupl
                                reasons.pop() if len(reasons) == 1 else "no model applies to this hopper"}
 
 
-def wall_friction(scene: DesignScene):
-    """The scene's wall friction as the models take it (hopper.outlet.flowfunction.WallFriction): the given φ_w or
-    the measured table against σ1."""
-    from hopper.outlet.flowfunction import WallFriction
-
-    m = scene.material
-    return WallFriction(points=m.wall_friction) if m.wall_friction else WallFriction(angle=m.phi_w)
-
-
 def wall_angle_used(scene: DesignScene, stress_of, what: str) -> tuple[float, dict]:
     """φ_w for a load (deg) and its echo (phi_w, phi_w_source, and phi_w_stress from a table): the given φ_w, or the
     table's at the stress `what` the load acts at (WallFriction.at_load; stress_of(φ_w) in kPa)."""
-    phi_w, stress = wall_friction(scene).at_load(stress_of)
+    phi_w, stress = scene.material.wall_friction.at_load(stress_of)
     if stress is None:
         return phi_w, {"phi_w": phi_w, "phi_w_source": "given (material.phi_w)"}
     return phi_w, {"phi_w": phi_w, "phi_w_stress": stress,
@@ -302,11 +293,11 @@ def wall_loads(scene: DesignScene, pattern: str) -> tuple[str, dict, object]:
             "peak_height_datum": "the bin floor" if h.flat_bottom else "the hopper's virtual apex",
             "peak_region": "bin", "switch_stress": None, **echo,
             "reason": "funnel flow: the hopper wall's passive stresses do not develop; Janssen's bin pressure"}, None
-    from hopper.stress.walls import wall_loads as loads_of
+    from hopper.stress.walls import wall_loads_checked
 
     def loads(phi_w: float):
-        return loads_of(m.phi, phi_w, h.half_angle, h.geometry, h.outlet, h.bin_width, h.bin_height,
-                        m.bulk_density, rows=101)
+        return wall_loads_checked(m.phi, phi_w, h.half_angle, h.geometry, h.outlet, h.bin_width, h.bin_height,
+                                  m.bulk_density, rows=101)
 
     def peak_of(result) -> tuple[str, np.ndarray]:
         profiles = {"radial field": result.wall_normal_kpa, "slice method": result.slice_wall_normal_kpa}
@@ -327,20 +318,16 @@ def wall_loads(scene: DesignScene, pattern: str) -> tuple[str, dict, object]:
 def outlet(scene: DesignScene, pattern: str) -> tuple[str, dict]:
     """Jenike's outlet design for the flow pattern found."""
     from hopper.outlet.design import outlet_design
-    from hopper.outlet.flowfunction import FlowFunction
 
     m, h = scene.material, scene.hopper
-    material = (FlowFunction(points=m.flow_function, source=m.source) if m.flow_function
-                else FlowFunction(flowability=m.flowability))
-    wall = wall_friction(scene)
     funnel = pattern == "funnel"
     bin_ = {}
     if funnel:  # the rathole design takes the consolidation at the bottom of the bin
         if h.bin_width is None or h.bin_height is None:
             raise InvalidInput("the funnel-flow outlet design (ratholes) needs hopper.bin_width and hopper.bin_height")
         bin_ = {"bin_width": h.bin_width, "bin_height": h.bin_height}
-    design = outlet_design(m.phi, wall, min(h.half_angle, 89.99), h.geometry, material, m.bulk_density,
-                           "funnel" if funnel else "mass", **bin_)
+    design = outlet_design(m.phi, m.wall_friction, min(h.half_angle, 89.99), h.geometry, m.flow_function,
+                           m.bulk_density, "funnel" if funnel else "mass", **bin_)
     return design.to_dict()["method"], {k: v for k, v in design.to_dict().items()
                                         if k not in ("model", "geometry", "phi", "half_angle", "density")}
 

@@ -27,17 +27,20 @@ command that runs it.
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
-from hopper import defaults, validation
+from hopper import defaults, schema
 from hopper.errors import InvalidInput
 from hopper.flow.correlations import BEVERLOO_K_SPHERES
 from hopper.flow.size import annulus_k
+from hopper.schema import number
+from hopper.validation import (DENSITY_RANGE, FLOWABILITY_RANGE, FLUID_DENSITY_RANGE, FRICTION_ANGLE_RANGE, GEOMETRIES,
+                               LENGTH_RANGE, VISCOSITY_RANGE, WALL_FRICTION_RANGE)
 
 if TYPE_CHECKING:
     from hopper.dem.contact import ContactLaw
+    from hopper.outlet.flowfunction import FlowFunction, WallFriction
 
 AIR_DENSITY = 1.225
 """kg/m³: air at sea level, 15 °C, 101.325 kPa (the ISO 2533 / ICAO standard atmosphere) [R]."""
@@ -55,85 +58,40 @@ DEM_TABLES = ("particles", "contact", "wall_contact", "fill", "run", "measure")
 ANALYSES = ("flow_pattern", "discharge", "wall_loads", "outlet", "funnel_flow", "regime", "dem")
 
 
-def _number(table: dict, name: str, key: str, lo: float, hi: float, unit: str, *, closed: bool = True,
-            default=None, required: bool = False) -> float | None:
-    if key not in table:
-        if required:
-            raise InvalidInput(f"missing key {name}.{key} (a number in [{lo:g}, {hi:g}]{unit})")
-        return default
-    value = table[key]
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InvalidInput(f"{name}.{key} must be a number, got {value!r}")
-    x = float(value)
-    inside = lo <= x <= hi if closed else lo < x < hi
-    if not math.isfinite(x) or not inside:
-        brackets = ("[", "]") if closed else ("(", ")")
-        raise InvalidInput(f"{name}.{key} = {value!r} is outside its range {brackets[0]}{lo:g}, {hi:g}{brackets[1]}"
-                           f"{unit}")
-    return x
-
-
-def _pairs(table: dict, name: str, key: str) -> tuple[tuple[float, float], ...]:
-    value = table[key]
-    if (not isinstance(value, list) or len(value) < 2
-            or not all(isinstance(p, list) and len(p) == 2 for p in value)):
-        raise InvalidInput(f"{name}.{key} must be a list of at least two pairs [x, y], got {value!r}")
-    out = []
-    for k, (x, y) in enumerate(value, start=1):
-        for c in (x, y):
-            if isinstance(c, bool) or not isinstance(c, (int, float)) or not math.isfinite(c):
-                raise InvalidInput(f"{name}.{key} point {k} must hold two numbers, got {[x, y]!r}")
-        out.append((float(x), float(y)))
-    return tuple(out)
-
-
-def _outlet_data(key: str, points: tuple[tuple[float, float], ...]) -> None:
-    """Check measured points (material.flow_function or wall_friction) as the outlet design reads them
-    (hopper.outlet.flowfunction: σ1 increasing strictly, 0 ≤ σc ≤ σ1), the key named."""
-    from hopper.outlet.flowfunction import FlowFunction, WallFriction
-
-    try:
-        (FlowFunction if key == "flow_function" else WallFriction)(points=points)
-    except InvalidInput as exc:
-        raise InvalidInput(f"material.{exc}") from None
-
-
-def _table(data: dict, name: str, required: bool = False) -> dict:
-    if name not in data:
-        if required:
-            raise InvalidInput(f"missing table [{name}]")
-        return {}
-    table = data[name]
-    if not isinstance(table, dict):
-        raise InvalidInput(f"[{name}] must be a table")
-    unknown = set(table) - _KEYS[name]
-    if unknown:
-        raise InvalidInput(f"unknown key {name}.{sorted(unknown)[0]} (allowed: {', '.join(sorted(_KEYS[name]))})")
-    return table
-
-
 @dataclass(frozen=True)
 class Material:
-    """A bulk solid: friction angles (deg), densities (kg/m³), sizes (m), strength (kPa)."""
+    """A bulk solid: friction angles (deg), densities (kg/m³), sizes (m), strength (kPa). The wall friction and the
+    flow function are the outlet design's objects (hopper.outlet.flowfunction), built and checked once when the scene
+    is read: every model takes them, or the values read from them, as they are."""
 
     phi: float
-    phi_w: float | None
-    wall_friction: tuple[tuple[float, float], ...]
+    wall_friction: WallFriction
+    """φ_w: the given angle (material.phi_w) or the measured points [σ1 kPa, φ_w deg] (material.wall_friction)."""
     bulk_density: float
     particle_diameter: float | None = None
     particle_density: float | None = None
-    flow_function: tuple[tuple[float, float], ...] = ()
-    flowability: float | None = None
+    flow_function: FlowFunction | None = None
+    """σc(σ1): the measured points (material.flow_function) or a constant flowability; None without either."""
     b_coefficient: float | None = None
     name: str = ""
     source: str = ""
     annulus_k: float = BEVERLOO_K_SPHERES
 
     @property
+    def phi_w(self) -> float | None:
+        """The given φ_w (deg), None for a measured table."""
+        return self.wall_friction.angle
+
+    @property
+    def flowability(self) -> float | None:
+        """The constant flowability ff_c, None for measured points or no flow function."""
+        return None if self.flow_function is None else self.flow_function.flowability
+
+    @property
     def wall_angle(self) -> float:
         """φ_w for the models that take one value: the given one, or the measured point at the lowest stress (the
         outlet, where the stresses are small, governs arching and the mass-flow limit)."""
-        return self.phi_w if self.phi_w is not None else self.wall_friction[0][1]
+        return self.phi_w if self.phi_w is not None else self.wall_friction.points[0][1]
 
     @property
     def solids_fraction(self) -> float | None:
@@ -189,7 +147,7 @@ class DesignScene:
         m, h, f = self.material, self.hopper, self.fluid
         return {"scene_file": self.path, "material_name": m.name, "material_source": m.source, "phi": m.phi,
                 "phi_w": m.phi_w, "wall_friction_points": [{"consolidation_stress": s, "phi_w": w}
-                                                           for s, w in m.wall_friction],
+                                                           for s, w in m.wall_friction.points],
                 "bulk_density": m.bulk_density, "particle_diameter": m.particle_diameter, "annulus_k": m.annulus_k,
                 "particle_density": m.particle_density, "geometry": h.geometry, "half_angle": h.half_angle,
                 "outlet": h.outlet, "bin_width": h.bin_width, "bin_height": h.bin_height,
@@ -198,81 +156,41 @@ class DesignScene:
 
 
 def scene_from_dict(data: dict, path: str = "scene") -> DesignScene:
-    """Validate a design scene dict (as parsed from TOML); InvalidInput names the bad key and its range."""
-    if not isinstance(data, dict):
-        raise InvalidInput("a scene must be a table")
-    if "scene" in data and "material" not in data:
+    """Validate a design scene dict (as parsed from TOML); InvalidInput names the bad key and its range (the physical
+    ranges of hopper.validation, the API's own)."""
+    if isinstance(data, dict) and "scene" in data and "material" not in data:
         raise InvalidInput("this is a DEM scene: run it with `hopper dem run`; a design scene has [material] and "
                            "[hopper] with geometry (see examples/design-*.toml)")
-    allowed = set(_KEYS) | set(DEM_TABLES)
-    unknown = set(data) - allowed
-    if unknown:
-        raise InvalidInput(f"unknown table [{sorted(unknown)[0]}] (allowed: {', '.join(sorted(allowed))})")
-    m = _table(data, "material", required=True)
-    phi = _number(m, "material", "phi", 0.0, 90.0, "°", closed=False, required=True)
-    if ("phi_w" in m) == ("wall_friction" in m):
-        raise InvalidInput("material: give phi_w or wall_friction (points [σ1 kPa, φ_w deg]), one of them")
-    phi_w = _number(m, "material", "phi_w", 0.0, 90.0, "°")
-    if phi_w is not None and not phi_w < phi:
-        raise InvalidInput(f"material.phi_w = {phi_w:g}° must be below material.phi = {phi:g}° (a wall at least as "
-                           "rough as the material shears inside the material)")
-    wall = _pairs(m, "material", "wall_friction") if "wall_friction" in m else ()
-    for k, (s1, w) in enumerate(wall, start=1):
-        if not (s1 > 0 and 0 <= w < phi):
-            raise InvalidInput(f"material.wall_friction point {k}: need σ1 > 0 kPa and 0 ≤ φ_w < φ = {phi:g}°")
-    if wall:
-        _outlet_data("wall_friction", wall)
-    bulk = _number(m, "material", "bulk_density", 1.0, 3e4, " kg/m³", required=True)
-    d = _number(m, "material", "particle_diameter", 1e-9, 1.0, " m")
-    rho_s = _number(m, "material", "particle_density", 1.0, 3e4, " kg/m³")
-    if rho_s is not None and bulk > rho_s:
-        raise InvalidInput(f"material.bulk_density = {bulk:g} kg/m³ exceeds particle_density = {rho_s:g} kg/m³")
-    if "flow_function" in m and "flowability" in m:
-        raise InvalidInput("material: give flow_function or flowability, not both")
-    flow_function = _pairs(m, "material", "flow_function") if "flow_function" in m else ()
-    if flow_function:
-        _outlet_data("flow_function", flow_function)
-    flowability = _number(m, "material", "flowability", 1.0, 1e6, "", closed=False)
-    b = _number(m, "material", "b_coefficient", 1e-9, 1e3, " m")
-    for key in ("name", "source"):
-        if key in m:
-            validation.text(f"material.{key}", m[key])
-    k = annulus_k(m["annulus_k"], "material.annulus_k") if "annulus_k" in m else BEVERLOO_K_SPHERES
-    material = Material(phi, phi_w, wall, bulk, d, rho_s, flow_function, flowability, b, m.get("name", ""),
-                        m.get("source", ""), k)
-
-    h = _table(data, "hopper", required=True)
-    geometry = h.get("geometry")
-    if geometry not in ("cone", "wedge"):
-        raise InvalidInput(f"hopper.geometry must be \"cone\" or \"wedge\", got {geometry!r}")
-    half = _number(h, "hopper", "half_angle", 0.01, 90.0, "°", required=True)
-    outlet = _number(h, "hopper", "outlet", 1e-6, 1e3, " m", required=True)
-    bin_width = _number(h, "hopper", "bin_width", 1e-6, 1e3, " m")
+    schema.tables(data, set(_KEYS) | set(DEM_TABLES))
+    material = _material(schema.table(data, "material", _KEYS["material"], needed=True))
+    d = material.particle_diameter
+    h = schema.table(data, "hopper", _KEYS["hopper"], needed=True)
+    geometry = schema.choice(h, "hopper", "geometry", GEOMETRIES)
+    half = schema.half_angle(h, "hopper")
+    outlet = number(h, "hopper", "outlet", bounds=LENGTH_RANGE, required=True)
+    bin_width = number(h, "hopper", "bin_width", bounds=LENGTH_RANGE)
     if bin_width is not None and not bin_width > outlet:
         raise InvalidInput(f"hopper.bin_width = {bin_width:g} m must exceed hopper.outlet = {outlet:g} m")
     if half == 90.0 and bin_width is None:
         raise InvalidInput("missing key hopper.bin_width (a flat-bottomed bin, half_angle = 90, needs its width)")
-    bin_height = _number(h, "hopper", "bin_height", 1e-6, 1e3, " m")
+    bin_height = number(h, "hopper", "bin_height", bounds=LENGTH_RANGE)
     if d is not None and not outlet > d:
         raise InvalidInput(f"hopper.outlet = {outlet:g} m must be wider than material.particle_diameter = {d:g} m")
     hopper = Hopper(geometry, half, outlet, bin_width, bin_height)
 
-    f = _table(data, "fluid")
-    if "name" in f:
-        validation.text("fluid.name", f["name"])
-    fluid = Fluid(_number(f, "fluid", "density", 0.0, 3e4, " kg/m³", default=AIR_DENSITY),
-                  _number(f, "fluid", "viscosity", 1e-7, 1e3, " Pa s", default=AIR_VISCOSITY),
-                  f.get("name", "given in [fluid]") if f else f"{Fluid().name}, the default (no [fluid] given)")
+    f = schema.table(data, "fluid", _KEYS["fluid"])
+    fluid = Fluid(number(f, "fluid", "density", AIR_DENSITY, bounds=FLUID_DENSITY_RANGE),
+                  number(f, "fluid", "viscosity", AIR_VISCOSITY, bounds=VISCOSITY_RANGE),
+                  schema.text(f, "fluid", "name", "given in [fluid]") if f
+                  else f"{Fluid().name}, the default (no [fluid] given)")
 
-    a = _table(data, "analysis")
-    for key, value in a.items():
-        if not isinstance(value, bool):
-            raise InvalidInput(f"analysis.{key} must be true or false, got {value!r}")
+    a = schema.table(data, "analysis", _KEYS["analysis"])
+    b = material.b_coefficient
     has_bin = bin_width is not None and bin_height is not None
     analysis = {"flow_pattern": True, "discharge": True, "wall_loads": has_bin,
-                "outlet": bool(flow_function) or flowability is not None,
-                "funnel_flow": b is not None and has_bin, "regime": True, "dem": False, **a}
-    if analysis["outlet"] and not (flow_function or flowability is not None):
+                "outlet": material.flow_function is not None, "funnel_flow": b is not None and has_bin,
+                "regime": True, "dem": False, **{key: schema.boolean(a, "analysis", key) for key in a}}
+    if analysis["outlet"] and material.flow_function is None:
         raise InvalidInput("analysis.outlet = true needs material.flow_function or material.flowability")
     if analysis["wall_loads"] and not has_bin:
         raise InvalidInput("analysis.wall_loads = true needs hopper.bin_width and hopper.bin_height")
@@ -284,7 +202,7 @@ def scene_from_dict(data: dict, path: str = "scene") -> DesignScene:
         for table in ("particles", "contact", "run"):
             if table not in data:
                 raise InvalidInput(f"analysis.dem = true needs the DEM table [{table}] (hopper/dem/scene.py)")
-        if d is None or rho_s is None:
+        if d is None or material.particle_density is None:
             raise InvalidInput("analysis.dem = true needs material.particle_diameter and material.particle_density")
         if not has_bin:
             raise InvalidInput("analysis.dem = true needs hopper.bin_width and hopper.bin_height: the DEM's hopper is "
@@ -294,6 +212,43 @@ def scene_from_dict(data: dict, path: str = "scene") -> DesignScene:
             raise InvalidInput(f"particles.{given[0]}: a design scene takes the particles' diameter and density from "
                                "material.particle_diameter and material.particle_density; give them there only")
     return DesignScene(material, hopper, fluid, analysis, data, path, contact)
+
+
+def _material(m: dict) -> Material:
+    """The [material] table as a Material, its wall friction and flow function built (and so checked) once, as the
+    outlet design reads them (hopper.outlet.flowfunction: σ1 increasing strictly, 0 ≤ σc ≤ σ1), the key named."""
+    from hopper.outlet.flowfunction import FlowFunction, WallFriction
+
+    phi = number(m, "material", "phi", bounds=FRICTION_ANGLE_RANGE, required=True)
+    if ("phi_w" in m) == ("wall_friction" in m):
+        raise InvalidInput("material: give phi_w or wall_friction (points [σ1 kPa, φ_w deg]), one of them")
+    phi_w = number(m, "material", "phi_w", bounds=WALL_FRICTION_RANGE)
+    if phi_w is not None and not phi_w < phi:
+        raise InvalidInput(f"material.phi_w = {phi_w:g}° must be below material.phi = {phi:g}° (a wall at least as "
+                           "rough as the material shears inside the material)")
+    points = schema.pairs(m, "material", "wall_friction")
+    for k, (s1, w) in enumerate(points, start=1):
+        if not (s1 > 0 and 0 <= w < phi):
+            raise InvalidInput(f"material.wall_friction point {k}: need σ1 > 0 kPa and 0 ≤ φ_w < φ = {phi:g}°")
+    bulk = number(m, "material", "bulk_density", bounds=DENSITY_RANGE, required=True)
+    d = number(m, "material", "particle_diameter", bounds=LENGTH_RANGE)
+    rho_s = number(m, "material", "particle_density", bounds=DENSITY_RANGE)
+    if rho_s is not None and bulk > rho_s:
+        raise InvalidInput(f"material.bulk_density = {bulk:g} kg/m³ exceeds particle_density = {rho_s:g} kg/m³")
+    if "flow_function" in m and "flowability" in m:
+        raise InvalidInput("material: give flow_function or flowability, not both")
+    strength = schema.pairs(m, "material", "flow_function")
+    flowability = number(m, "material", "flowability", bounds=FLOWABILITY_RANGE)
+    name, source = schema.text(m, "material", "name"), schema.text(m, "material", "source")
+    try:
+        wall = WallFriction(points=points) if points else WallFriction(angle=phi_w)
+        flow_function = (FlowFunction(points=strength, source=source) if strength else
+                         FlowFunction(flowability=flowability) if flowability is not None else None)
+    except InvalidInput as exc:
+        raise InvalidInput(f"material.{exc}") from None
+    k = annulus_k(m["annulus_k"], "material.annulus_k") if "annulus_k" in m else BEVERLOO_K_SPHERES
+    return Material(phi, wall, bulk, d, rho_s, flow_function, number(m, "material", "b_coefficient",
+                                                                         bounds=LENGTH_RANGE), name, source, k)
 
 
 def _dem_tables(data: dict) -> ContactLaw | None:
@@ -310,23 +265,9 @@ def _dem_tables(data: dict) -> ContactLaw | None:
     return contact_laws(data)[0]
 
 
-def _read(path: str) -> dict:
-    try:
-        with open(path, "rb") as fh:
-            return tomllib.load(fh)
-    except FileNotFoundError:
-        raise InvalidInput(f"scene file {path!r} not found") from None
-    except UnicodeDecodeError as exc:
-        raise InvalidInput(f"scene file {path!r} is not UTF-8 text (byte {exc.start}): save it as UTF-8 TOML") from None
-    except OSError as exc:
-        raise InvalidInput(f"scene file {path!r} cannot be read: {exc.strerror or exc}") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InvalidInput(f"scene file {path!r} is not valid TOML: {exc}") from None
-
-
 def load(path: str) -> DesignScene:
     """Read and validate a design scene TOML file."""
-    return scene_from_dict(_read(path), path)
+    return scene_from_dict(schema.read_toml(path), path)
 
 
 def load_dem_scene(path: str):
@@ -335,7 +276,7 @@ def load_dem_scene(path: str):
     [hopper] (dem_scene_dict). One file serves `hopper design` and `hopper dem run`."""
     from hopper.dem.scene import load_scene, scene_from_dict as dem_scene_from_dict
 
-    data = _read(path)
+    data = schema.read_toml(path)
     if "material" not in data:
         return load_scene(path)
     for table in ("particles", "contact", "run"):

@@ -295,7 +295,7 @@ def wall_stress_table(half_angles, phi_ws, phi: float, geometry: str = "cone", q
 
     def cell(t, pw):
         g, p, w, t = flow.check_inputs(geometry, phi, pw, t)
-        return abs(getattr(flow.radial_field(p, w, t, g), attribute))
+        return abs(getattr(flow.radial_field_checked(p, w, t, g), attribute))
 
     check_size(half_angles, phi_ws, "wall-stress")
     _check_wall_frictions(phi_ws)

@@ -175,3 +175,23 @@ def test_the_fluid_is_echoed_with_where_it_came_from():
                              "hopper": {"geometry": "cone", "half_angle": 15.0, "outlet": 0.1},
                              "fluid": {"density": 1000.0, "viscosity": 1e-3}})
     assert given.to_dict()["fluid_name"] == "given in [fluid]"
+
+
+def test_the_material_holds_its_wall_friction_and_flow_function_as_the_outlet_design_takes_them():
+    """Built once when the scene is read (hopper.outlet.flowfunction); the scene's JSON is what it was (the given
+    points, in order, and the given φ_w), and the models read the same values from the objects."""
+    from hopper.outlet.flowfunction import FlowFunction, WallFriction
+
+    table = _with({"material": {"wall_friction": [[1.0, 14.0], [4.0, 11.0]], "flow_function": [[1, 0.5], [4, 1.5]],
+                                "source": "a shear test"}}, remove=(("material", "phi_w"),))
+    m = scene_from_dict(table).material
+    assert isinstance(m.wall_friction, WallFriction) and isinstance(m.flow_function, FlowFunction)
+    assert (m.phi_w, m.wall_angle, m.wall_friction.at(2.5), m.flowability) == (None, 14.0, 12.5, None)
+    assert m.flow_function.strength(2.5) == pytest.approx(1.0) and m.flow_function.source == "a shear test"
+    d = scene_from_dict(table).to_dict()
+    assert (d["phi_w"], d["wall_friction_points"]) == (None, [{"consolidation_stress": 1.0, "phi_w": 14.0},
+                                                              {"consolidation_stress": 4.0, "phi_w": 11.0}])
+    given = scene_from_dict(_with({"material": {"flowability": 4.0}}))
+    assert (given.material.phi_w, given.material.wall_angle, given.material.flowability) == (12.0, 12.0, 4.0)
+    assert given.material.flow_function.strength(8.0) == 2.0 and scene_from_dict(GOOD).material.flow_function is None
+    assert (given.to_dict()["phi_w"], given.to_dict()["wall_friction_points"]) == (12.0, [])

@@ -55,7 +55,6 @@ from __future__ import annotations
 import copy
 import json
 import math
-import tomllib
 from dataclasses import dataclass
 
 import numpy as np
@@ -68,6 +67,7 @@ from hopper.dem.scene_schema import read_scene
 from hopper.dem.system import INERTIA_FACTOR, System, particle_mass
 from hopper.dem.walls import Wall, pack
 from hopper.errors import InvalidInput
+from hopper.schema import read_toml
 
 # Resource and sanity limits (conventions of this package, not literature values):
 #: a particle may move at most this fraction of the smallest radius in one step (faster ones pass through contacts)
@@ -450,16 +450,5 @@ def scene_from_dict(data: dict) -> Scene:
 
 
 def load_scene(path: str) -> Scene:
-    """Read and validate a scene TOML file (UTF-8 text)."""
-    try:
-        with open(path, "rb") as fh:
-            data = tomllib.load(fh)
-    except FileNotFoundError:
-        raise InvalidInput(f"scene file {path!r} not found") from None
-    except OSError as exc:
-        raise InvalidInput(f"scene file {path!r} cannot be read: {exc.strerror or exc}") from None
-    except UnicodeDecodeError:
-        raise InvalidInput(f"scene file {path!r} is not UTF-8 text (TOML files are UTF-8)") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InvalidInput(f"scene file {path!r} is not valid TOML: {exc}") from None
-    return scene_from_dict(data)
+    """Read and validate a scene TOML file (UTF-8 text; hopper.schema.read_toml)."""
+    return scene_from_dict(read_toml(path))

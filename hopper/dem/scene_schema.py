@@ -1,7 +1,8 @@
 """The tables of a DEM scene (the keys and their defaults: hopper.dem.scene's docstring), each read and checked on
-its own: a finite TOML number, an integer, a choice, a contact law (contact_laws), the hopper's geometry, the extra
-walls. `read_scene` gives the fields of a Scene; hopper.dem.scene.scene_from_dict checks the whole against the
-machine. Every user error raises InvalidInput naming the key.
+its own with the package's field helpers (hopper.schema: a finite TOML number, an integer, a choice, ...): a
+contact law (contact_laws), the hopper's geometry, the extra walls. `read_scene` gives the fields of a Scene;
+hopper.dem.scene.scene_from_dict checks the whole against the machine. Every user error raises InvalidInput naming
+the key.
 """
 from __future__ import annotations
 
@@ -9,23 +10,21 @@ import math
 
 import numpy as np
 
+from hopper import schema
 from hopper.dem import measure
 from hopper.dem.cells import MIN_PERIODIC_CELLS
 from hopper.dem.contact import DASHPOT_ONSETS, FRICTION_LIMITS, TANGENTIAL_HISTORIES, TORQUE_ARMS, ContactLaw
 from hopper.dem.walls import Wall, wall_distance
 from hopper.errors import InvalidInput
-from hopper.validation import text
+from hopper.schema import boolean, choice, integer, number
+from hopper.validation import GEOMETRIES
 
 #: standard acceleration of gravity, m/s² (3rd CGPM, 1901)
 STANDARD_GRAVITY = 9.80665
-#: largest integer a scene may hold (TOML's own limit)
-MAX_INT = 2**63 - 1
 #: the kernels keep a particle's nearby walls in a 64-bit mask (63 walls)
 MAX_WALLS = 63
 #: ... less the hopper's own (at most 5; 7 in a 3D wedge with walled depth, which leaves 56)
 MAX_EXTRA_WALLS = 58
-#: hopper.geometry: the DEM's vocabulary is the design's (hopper.scene): plane flow is a "wedge"
-GEOMETRIES = ("cone", "wedge")
 #: hopper.depth_boundary of a 3D wedge
 DEPTH_BOUNDARIES = ("periodic", "walls")
 #: run.dashpot_velocity: the velocity the dashpots and the contact histories see (hopper.dem.integrate.advance)
@@ -54,68 +53,8 @@ _REQUIRED = {"scene": {"dimension"}, "particles": {"count", "diameter", "density
 
 
 def _table(data: dict, name: str) -> dict:
-    t = data.get(name, {})
-    if not isinstance(t, dict):
-        raise InvalidInput(f"[{name}] must be a table")
-    unknown = set(t) - _KEYS[name]
-    if unknown:
-        raise InvalidInput(f"unknown key {name}.{sorted(unknown)[0]} (allowed: {', '.join(sorted(_KEYS[name]))})")
-    missing = _REQUIRED.get(name, set()) - set(t)
-    if missing:
-        raise InvalidInput(f"missing key {name}.{sorted(missing)[0]}")
-    return t
-
-
-def _number(name: str, value) -> float:
-    """A finite TOML number (int or float; not a string or a boolean) as float, or InvalidInput naming the key."""
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise InvalidInput(f"{name} must be a number, got {value!r}")
-    try:
-        x = float(value)
-    except OverflowError:
-        raise InvalidInput(f"{name} = {value} is too large") from None
-    if not math.isfinite(x):
-        raise InvalidInput(f"{name} must be a finite number, got {value!r}")
-    return x
-
-
-def _num(t: dict, table: str, key: str, default=None, *, pos=False, nonneg=False):
-    if key not in t:
-        return default
-    x = _number(f"{table}.{key}", t[key])
-    if pos and not x > 0:
-        raise InvalidInput(f"{table}.{key} must be positive, got {x:g}")
-    if nonneg and x < 0:
-        raise InvalidInput(f"{table}.{key} must not be negative, got {x:g}")
-    return x
-
-
-def _int(t: dict, table: str, key: str, default=None, minimum: int = 1):
-    if key not in t:
-        return default
-    v = t[key]
-    if isinstance(v, bool) or not isinstance(v, int) or not minimum <= v <= MAX_INT:
-        raise InvalidInput(f"{table}.{key} must be an integer ≥ {minimum}, got {v!r}")
-    return v
-
-
-def _text(t: dict, table: str, key: str) -> None:
-    if key in t:
-        text(f"{table}.{key}", t[key])
-
-
-def _choice(t: dict, table: str, key: str, allowed: tuple[str, ...], default: str | None = None) -> str:
-    v = t.get(key, default)
-    if v not in allowed:
-        raise InvalidInput(f"{table}.{key} must be one of {', '.join(repr(a) for a in allowed)}, got {v!r}")
-    return v
-
-
-def _bool(t: dict, table: str, key: str, default: bool) -> bool:
-    v = t.get(key, default)
-    if not isinstance(v, bool):
-        raise InvalidInput(f"{table}.{key} must be true or false, got {v!r}")
-    return v
+    """The DEM table [name] with its keys (_KEYS) and required keys (_REQUIRED), {} if absent."""
+    return schema.table(data, name, _KEYS[name], _REQUIRED.get(name, ()))
 
 
 def contact_laws(data: dict) -> tuple[ContactLaw, ContactLaw, float | None]:
@@ -141,7 +80,7 @@ def _law(t: dict, table: str, base: dict | None = None) -> tuple[ContactLaw, flo
     for key in ("stiffness", "friction", "restitution", "damping_rate", "tangential_stiffness_ratio",
                 "tangential_damping_ratio", "rolling_friction", "rolling_stiffness_ratio", "rolling_damping_ratio"):
         if key in merged:
-            kw[key] = _num(merged, table, key, nonneg=True)
+            kw[key] = number(merged, table, key, nonneg=True)
     if "stiffness" not in kw or kw["stiffness"] <= 0:
         raise InvalidInput(f"{table}.stiffness must be positive")
     if "restitution" in kw and not 0 < kw["restitution"] <= 1:
@@ -149,22 +88,15 @@ def _law(t: dict, table: str, base: dict | None = None) -> tuple[ContactLaw, flo
     for key, allowed in (("friction_limit", FRICTION_LIMITS), ("dashpot_onset", DASHPOT_ONSETS),
                          ("torque_arm", TORQUE_ARMS), ("tangential_history", TANGENTIAL_HISTORIES)):
         if key in merged:
-            kw[key] = _choice(merged, table, key, allowed)
-    hertz = _bool(merged, table, "hertz", False)
-    v_ref = _num(merged, table, "hertz_reference_speed", None, pos=True)
+            kw[key] = choice(merged, table, key, allowed)
+    hertz = boolean(merged, table, "hertz", False)
+    v_ref = number(merged, table, "hertz_reference_speed", None, positive=True)
     if hertz and v_ref is None:
         raise InvalidInput(f"{table}.hertz_reference_speed is needed with hertz = true (it sets the time step)")
     try:
         return ContactLaw(hertz=hertz, **kw), v_ref
     except InvalidInput as exc:
         raise InvalidInput(f"{table}.{exc}") from None
-
-
-def _coords(name: str, value, n: int) -> tuple[float, ...]:
-    """A list of n numbers (a point or a vector), or InvalidInput naming it."""
-    if not isinstance(value, (list, tuple)) or len(value) != n:
-        raise InvalidInput(f"{name} must be a list of {n} numbers, got {value!r}")
-    return tuple(_number(f"{name}[{k}]", c) for k, c in enumerate(value))
 
 
 def _extra_wall(w: dict, k: int, dim: int) -> Wall:
@@ -174,7 +106,7 @@ def _extra_wall(w: dict, k: int, dim: int) -> Wall:
     unknown = set(w) - _WALL_KEYS
     if unknown:
         raise InvalidInput(f"unknown key {name}.{sorted(unknown)[0]}")
-    _text(w, name, "name")
+    schema.text(w, name, "name")
     kind = w.get("type")
     if kind == "plane":
         keys, n = ("point", "normal"), 3
@@ -187,7 +119,7 @@ def _extra_wall(w: dict, k: int, dim: int) -> Wall:
     for key in keys:
         if key not in w:
             raise InvalidInput(f"missing key {name}.{key} (a {kind} needs {' and '.join(keys)})")
-    a, b = (_coords(f"{name}.{key}", w[key], n) for key in keys)
+    a, b = (schema.coords(f"{name}.{key}", w[key], n) for key in keys)
     return Wall(kind, a, b, w.get("name", name))
 
 
@@ -205,7 +137,7 @@ def _blocks_outlet(wall: Wall, r0: float, d_min: float) -> bool:
 def _geometry(ho: dict, dim: int, d_max: float) -> tuple[str, float | None, str | None]:
     """(geometry, depth, depth_boundary) of the [hopper] table: a 3D wedge needs hopper.depth (and may say
     hopper.depth_boundary); the other geometries take neither."""
-    geometry = _choice(ho, "hopper", "geometry", GEOMETRIES, "cone" if dim == 3 else "wedge")
+    geometry = choice(ho, "hopper", "geometry", GEOMETRIES, "cone" if dim == 3 else "wedge")
     if dim == 2 and geometry != "wedge":
         raise InvalidInput(f"hopper.geometry = {geometry!r}: discs (scene.dimension = 2) flow in a plane, the "
                            "geometry is \"wedge\"")
@@ -217,8 +149,8 @@ def _geometry(ho: dict, dim: int, d_max: float) -> tuple[str, float | None, str 
         return geometry, None, None
     if "depth" not in ho:
         raise InvalidInput("missing key hopper.depth (a 3D wedge's length along the slot, m)")
-    depth = _num(ho, "hopper", "depth", pos=True)
-    boundary = _choice(ho, "hopper", "depth_boundary", DEPTH_BOUNDARIES, "periodic")
+    depth = number(ho, "hopper", "depth", positive=True)
+    boundary = choice(ho, "hopper", "depth_boundary", DEPTH_BOUNDARIES, "periodic")
     if boundary == "walls" and depth <= d_max:
         raise InvalidInput(f"hopper.depth = {depth:g} m must be longer than the largest particle ({d_max:g} m) "
                            "between its end walls")
@@ -229,52 +161,44 @@ def read_scene(data: dict) -> dict:
     """The fields of a Scene (hopper.dem.scene.Scene, all but `data`) from a scene dict as parsed from TOML, each table
     and key checked on its own; InvalidInput names the bad key. The checks of the whole scene against the machine are
     hopper.dem.scene.scene_from_dict's."""
-    if not isinstance(data, dict):
-        raise InvalidInput("a scene must be a table")
-    allowed = set(_KEYS) | {"walls"}
-    unknown = set(data) - allowed
-    if unknown:
-        raise InvalidInput(f"unknown table [{sorted(unknown)[0]}] (allowed: {', '.join(sorted(allowed))})")
+    schema.tables(data, set(_KEYS) | {"walls"})
     sc = _table(data, "scene")
-    _text(sc, "scene", "name")
+    schema.text(sc, "scene", "name")
     dim = sc["dimension"]
     if isinstance(dim, bool) or not isinstance(dim, int) or dim not in (2, 3):
         raise InvalidInput(f"scene.dimension must be the integer 2 (discs, wedge) or 3 (spheres, cone), got {dim!r}")
-    seed = _int(sc, "scene", "seed", 0, minimum=0)
-    gravity = _num(sc, "scene", "gravity", STANDARD_GRAVITY, pos=True)
+    seed = integer(sc, "scene", "seed", 0, minimum=0)
+    gravity = number(sc, "scene", "gravity", STANDARD_GRAVITY, positive=True)
     pa = _table(data, "particles")
-    count = _int(pa, "particles", "count")
-    diameter = _num(pa, "particles", "diameter", pos=True)
-    dispersity = _num(pa, "particles", "dispersity", 0.0, nonneg=True)
+    count = integer(pa, "particles", "count")
+    diameter = number(pa, "particles", "diameter", positive=True)
+    dispersity = number(pa, "particles", "dispersity", 0.0, nonneg=True)
     if dispersity >= 1:
         raise InvalidInput(f"particles.dispersity must be below 1, got {dispersity:g}")
-    density = _num(pa, "particles", "density", pos=True)
+    density = number(pa, "particles", "density", positive=True)
     law, wall_law, hertz_speed = contact_laws(data)
     ho = _table(data, "hopper")
-    outlet = _num(ho, "hopper", "outlet", pos=True)
-    bin_height = _num(ho, "hopper", "bin_height", 0.0, nonneg=True)
+    outlet = number(ho, "hopper", "outlet", positive=True)
+    bin_height = number(ho, "hopper", "bin_height", 0.0, nonneg=True)
     d_max = diameter * (1 + dispersity)
-    half = _num(ho, "hopper", "half_angle")
+    half = schema.half_angle(ho, "hopper")
     if half == 90.0:
         if "height" in ho:
             raise InvalidInput("hopper.height: a flat-bottomed bin (half_angle = 90) has no converging section")
         if "width" not in ho:
             raise InvalidInput("missing key hopper.width (needed with half_angle = 90)")
-        width = _num(ho, "hopper", "width", pos=True)
+        width = number(ho, "hopper", "width", positive=True)
         if width <= outlet:
             raise InvalidInput(f"hopper.width = {width:g} m must exceed hopper.outlet = {outlet:g} m")
         if bin_height <= 0:
             raise InvalidInput("hopper.bin_height must be positive for a flat-bottomed bin")
         height = 0.0
     else:
-        if not 0.0 < half < 90.0:
-            raise InvalidInput(f"hopper.half_angle = {half:g}° is outside its range (0°, 90°), or 90 for a "
-                               "flat-bottomed bin")
         if "width" in ho:
             raise InvalidInput("hopper.width is only for flat-bottomed bins (half_angle = 90)")
         if "height" not in ho:
             raise InvalidInput("missing key hopper.height")
-        height = _num(ho, "hopper", "height", pos=True)
+        height = number(ho, "hopper", "height", positive=True)
         width = None
     if outlet <= d_max:
         raise InvalidInput(f"hopper.outlet = {outlet:g} m must be wider than the largest particle ({d_max:g} m)")
@@ -291,29 +215,29 @@ def read_scene(data: dict) -> dict:
             raise InvalidInput(f"walls[{k}] closes the outlet (less than one particle diameter stays open)")
     fi = _table(data, "fill")
     fill = {
-        "bottom": _num(fi, "fill", "bottom", None),
-        "top": _num(fi, "fill", "top", None),
-        "radius": _num(fi, "fill", "radius", None, pos=True),
-        "velocity": _num(fi, "fill", "velocity", 0.0),
-        "solid_fraction": _num(fi, "fill", "solid_fraction", 0.2 if dim == 3 else 0.3, pos=True),
-        "settle_steps": _int(fi, "fill", "settle_steps", None, minimum=0),
-        "ke_threshold": _num(fi, "fill", "ke_threshold", 1e-4, pos=True),
-        "settle_time_max": _num(fi, "fill", "settle_time_max", None, pos=True),
+        "bottom": number(fi, "fill", "bottom", None),
+        "top": number(fi, "fill", "top", None),
+        "radius": number(fi, "fill", "radius", None, positive=True),
+        "velocity": number(fi, "fill", "velocity", 0.0),
+        "solid_fraction": number(fi, "fill", "solid_fraction", 0.2 if dim == 3 else 0.3, positive=True),
+        "settle_steps": integer(fi, "fill", "settle_steps", None, minimum=0),
+        "ke_threshold": number(fi, "fill", "ke_threshold", 1e-4, positive=True),
+        "settle_time_max": number(fi, "fill", "settle_time_max", None, positive=True),
     }
     if fill["solid_fraction"] >= 0.5:
         raise InvalidInput("fill.solid_fraction must be below 0.5 (random placement cannot pack denser)")
     ru = _table(data, "run")
     run = {
-        "dt": _num(ru, "run", "dt", None, pos=True),
-        "steps_per_collision": _num(ru, "run", "steps_per_collision", 20.0, pos=True),
-        "skin": _num(ru, "run", "skin", 0.2 * d_max, pos=True),
-        "discharge_time": _num(ru, "run", "discharge_time", None, pos=True),
-        "discharge_steps": _int(ru, "run", "discharge_steps", None),
-        "reinsert": _bool(ru, "run", "reinsert", False),
-        "remove_below": _num(ru, "run", "remove_below", -d_max),
-        "chunk_steps": _int(ru, "run", "chunk_steps", 200),
-        "dashpot_velocity": _choice(ru, "run", "dashpot_velocity", DASHPOT_VELOCITIES, "predicted"),
-        "stop_after_window": _bool(ru, "run", "stop_after_window", False),
+        "dt": number(ru, "run", "dt", None, positive=True),
+        "steps_per_collision": number(ru, "run", "steps_per_collision", 20.0, positive=True),
+        "skin": number(ru, "run", "skin", 0.2 * d_max, positive=True),
+        "discharge_time": number(ru, "run", "discharge_time", None, positive=True),
+        "discharge_steps": integer(ru, "run", "discharge_steps", None),
+        "reinsert": boolean(ru, "run", "reinsert", False),
+        "remove_below": number(ru, "run", "remove_below", -d_max),
+        "chunk_steps": integer(ru, "run", "chunk_steps", 200),
+        "dashpot_velocity": choice(ru, "run", "dashpot_velocity", DASHPOT_VELOCITIES, "predicted"),
+        "stop_after_window": boolean(ru, "run", "stop_after_window", False),
     }
     if run["discharge_time"] is None and run["discharge_steps"] is None:
         raise InvalidInput("missing key run.discharge_time (or run.discharge_steps)")
@@ -334,18 +258,18 @@ def read_scene(data: dict) -> dict:
     top = math.inf if run["reinsert"] else 1.0
     if not isinstance(window, (list, tuple)) or len(window) != 2:
         raise InvalidInput(f"measure.window must be a list [start, end], got {window!r}")
-    window = [_number(f"measure.window[{k}]", c) for k, c in enumerate(window)]
+    window = [schema.finite(f"measure.window[{k}]", c) for k, c in enumerate(window)]
     if not 0 <= window[0] < window[1] <= top:
         raise InvalidInput(f"measure.window must be [start, end], fractions of the initial contents with "
                            f"0 ≤ start < end ≤ 1 (above 1 only with run.reinsert), got {window!r}")
     meas = {
         "window": [float(window[0]), float(window[1])],
-        "fields": _bool(me, "measure", "fields", True),
-        "cell": _num(me, "measure", "cell", 2.0 * diameter, pos=True),
-        "mass_flow_threshold": _num(me, "measure", "mass_flow_threshold", measure.MASS_FLOW_INDEX_THRESHOLD,
-                                    pos=True),
-        "band": _num(me, "measure", "band", 2.0 * diameter, pos=True),
-        "blocks": _int(me, "measure", "blocks", 8, minimum=2),
+        "fields": boolean(me, "measure", "fields", True),
+        "cell": number(me, "measure", "cell", 2.0 * diameter, positive=True),
+        "mass_flow_threshold": number(me, "measure", "mass_flow_threshold", measure.MASS_FLOW_INDEX_THRESHOLD,
+                                    positive=True),
+        "band": number(me, "measure", "band", 2.0 * diameter, positive=True),
+        "blocks": integer(me, "measure", "blocks", 8, minimum=2),
     }
     return dict(dim=dim, seed=seed, gravity=gravity, count=count, diameter=diameter, dispersity=dispersity,
                 density=density, particle_law=law, wall_law=wall_law, hertz_speed=hertz_speed, half_angle_deg=half,

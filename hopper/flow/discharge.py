@@ -54,17 +54,27 @@ def steep_wall_caveat(half_angle: float) -> str | None:
             "with Rose–Tanaka as θ_w^-0.35), while a real hopper's stays finite")
 
 
-@functools.lru_cache(maxsize=4096)
 def radial_field(phi: float, phi_w: float, half_angle: float, geometry: str):
-    """The static radial stress field (hopper.stress.radial), cached: tables and charts revisit the same inputs."""
-    from hopper.stress.radial import solve_radial_field  # the lead's solver; imported late so closed forms stand alone
+    """The static radial stress field (hopper.stress.radial), its inputs checked, cached (radial_field_checked):
+    tables and charts revisit the same inputs."""
+    geometry, phi, phi_w, half_angle = check_inputs(geometry, phi, phi_w, half_angle)
+    return radial_field_checked(phi, phi_w, half_angle, geometry)
 
-    return solve_radial_field(phi, phi_w, half_angle, geometry=geometry)
+
+@functools.lru_cache(maxsize=4096)
+def radial_field_checked(phi: float, phi_w: float, half_angle: float, geometry: str):
+    """`radial_field` of inputs already checked as `check_inputs` checks them (a design scene's), cached."""
+    from hopper.stress.radial import solve_radial_field_checked  # imported late so closed forms stand alone
+
+    return solve_radial_field_checked(phi, phi_w, half_angle, geometry=geometry)
+
+
+radial_field.cache_clear = radial_field_checked.cache_clear  # its cache is radial_field_checked's
 
 
 def _field_or_not_applicable(model: str, phi, phi_w, half_angle, geometry):
     try:
-        return radial_field(phi, phi_w, half_angle, geometry)
+        return radial_field_checked(phi, phi_w, half_angle, geometry)
     except NoRadialField as exc:
         raise NotApplicable(f"{model} does not apply (not a mass-flow hopper): {exc}") from None
 
@@ -100,14 +110,28 @@ def dimensionless(
     """Dimensionless discharge V/√(g D) of `model` (degrees in; V over the real outlet area). With the particle
     diameter (m) and the outlet (m), the continuum models take the size term (1 − k d/D)^(m + 3/2), k = annulus_k
     (hopper.flow.size; Beverloo has it in its formula). Raises NotApplicable or InvalidInput."""
-    if model not in MODELS:
-        raise InvalidInput(f"model must be one of {', '.join(MODELS)}, got {model!r}")
     geometry, phi, phi_w, half_angle = check_inputs(geometry, phi, phi_w, half_angle)
     if outlet is not None:
         outlet = validation.length("outlet", outlet)
-    if particle_diameter is not None:
-        particle_diameter = validation.length("particle_diameter", particle_diameter)
-    annulus_k = size.annulus_k(annulus_k)
+    return _dimensionless(_model(model), geometry, phi, phi_w, half_angle, outlet,
+                          _particle_diameter(particle_diameter), size.annulus_k(annulus_k))
+
+
+def _model(model: str) -> str:
+    """`model` if it is one of MODELS, else InvalidInput."""
+    if model not in MODELS:
+        raise InvalidInput(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+    return model
+
+
+def _particle_diameter(value: float | None) -> float | None:
+    """The particle diameter (m) in hopper.validation.LENGTH_RANGE, or None if not given."""
+    return None if value is None else validation.length("particle_diameter", value)
+
+
+def _dimensionless(model: str, geometry: str, phi: float, phi_w: float, half_angle: float, outlet: float | None,
+                   particle_diameter: float | None, annulus_k: float) -> float:
+    """`dimensionless` of inputs already checked (as it and `discharge` check them)."""
     m, theta_w = M_OF[geometry], math.radians(half_angle)
     passes(outlet, particle_diameter, annulus_k)
     if model == "beverloo":
@@ -196,15 +220,23 @@ def discharge(
     annulus_k: float = correlations.BEVERLOO_K_SPHERES,
 ) -> DischargeResult:
     """Predict the discharge of one model; rates from V/√(g D) by hopper.flow.exit.rates; the size term with k =
-    annulus_k where the particle diameter is given (`dimensionless`)."""
-    outlet = validation.length("outlet", outlet)
-    density = validation.bulk_density(density)
-    g = validation.gravity(g)
-    annulus_k = size.annulus_k(annulus_k)
+    annulus_k where the particle diameter is given (`dimensionless`). Every input is checked (InvalidInput), then
+    handed to `discharge_checked`."""
     geometry, phi, phi_w, half_angle = check_inputs(geometry, phi, phi_w, half_angle)
+    return discharge_checked(_model(model), geometry=geometry, phi=phi, phi_w=phi_w, half_angle=half_angle,
+                             outlet=validation.length("outlet", outlet), density=validation.bulk_density(density),
+                             particle_diameter=_particle_diameter(particle_diameter), g=validation.gravity(g),
+                             annulus_k=size.annulus_k(annulus_k))
+
+
+def discharge_checked(model: str, *, geometry: str, phi: float, phi_w: float, half_angle: float, outlet: float,
+                      density: float, particle_diameter: float | None, g: float = defaults.GRAVITY,
+                      annulus_k: float = correlations.BEVERLOO_K_SPHERES) -> DischargeResult:
+    """`discharge` of inputs already checked as `discharge` checks them (a hopper.scene.DesignScene's values, read
+    within the same ranges of hopper.validation): no check is repeated on the design's path."""
     start = time.perf_counter()
     try:
-        value = dimensionless(model, geometry, phi, phi_w, half_angle, outlet, particle_diameter, annulus_k)
+        value = _dimensionless(model, geometry, phi, phi_w, half_angle, outlet, particle_diameter, annulus_k)
         mass, volume = rates(M_OF[geometry], value, outlet, density, g)
         reason = None
     except NotApplicable as exc:

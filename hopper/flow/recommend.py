@@ -231,11 +231,14 @@ def recommend(results: Sequence, flow_pattern: str, uncertain: bool = False,
                           bool(covering), dims, evidence_used, reason, models, scene.outlet_over_diameter)
 
 
-def recommended_discharge(flow_pattern: str, uncertain: bool = False, **kwargs) -> tuple[list, Recommendation]:
+def recommended_discharge(flow_pattern: str, uncertain: bool = False, *, checked: bool = False,
+                          **kwargs) -> tuple[list, Recommendation]:
     """The models of this flow pattern (`models_for`) on one hopper (hopper.flow.discharge.discharge's keywords) and
-    the recommendation among them."""
-    from hopper.flow.discharge import discharge
+    the recommendation among them; `checked`: the inputs are already checked (a design scene's), so they go to
+    hopper.flow.discharge.discharge_checked unchecked again."""
+    from hopper.flow.discharge import discharge, discharge_checked
 
-    results = [discharge(model, **kwargs) for model in models_for(flow_pattern)]
+    run = discharge_checked if checked else discharge
+    results = [run(model, **kwargs) for model in models_for(flow_pattern)]
     return results, recommend(results, flow_pattern, uncertain)
 

@@ -20,7 +20,7 @@ from functools import cached_property
 import numpy as np
 
 from hopper.errors import InvalidInput
-from hopper.validation import finite, wall_friction
+from hopper.validation import FLOWABILITY_RANGE, finite, wall_friction
 
 MAX_POINTS = 1000
 """The most measured points a flow function or wall-friction table may have (shear tests give a handful), on the
@@ -69,7 +69,7 @@ class FlowFunction:
             raise InvalidInput("give the flow function as measured points or as a constant flowability ff_c, not both")
         if self.flowability is not None:
             ffc = finite("flowability", self.flowability)
-            if not ffc > 1.0:
+            if ffc not in FLOWABILITY_RANGE:
                 raise InvalidInput(f"flowability ff_c = {ffc:g} must exceed 1 (σc < σ1 for any bulk solid)")
             return
         if len(self.points) < 2:

@@ -39,7 +39,7 @@ from hopper.errors import InvalidInput, NoRadialField, SolverFailure
 from hopper.stress import kernels, outcomes
 from hopper.stress.equations import VELOCITY_POLE_DEG, axis_stress, wall_beta
 from hopper.stress.limits import no_field_reason
-from hopper.stress.shooting import PLATEAU_X, Problem, Shooter, find_root, make_problem
+from hopper.stress.shooting import PLATEAU_X, Problem, Shooter, find_root, make_problem, problem_checked
 
 PROFILE_TOLERANCES = (1e-11, 1e-15)
 """(rtol, atol) of the profile integrations s(θ), ψ(θ), ln f(θ) from the converged axis state."""
@@ -242,7 +242,20 @@ def solve_radial_field(phi: float, phi_w: float, half_angle: float, geometry: st
 
     Raises InvalidInput for bad input and NoRadialField where no radial field exists.
     """
-    p = make_problem(phi, phi_w, half_angle, geometry, rtol)
+    return _solve(make_problem(phi, phi_w, half_angle, geometry, rtol), phi, phi_w, half_angle, geometry, integrator)
+
+
+def solve_radial_field_checked(phi: float, phi_w: float, half_angle: float, geometry: str = "cone",
+                               rtol: float = 1e-10, integrator: Callable | None = None) -> RadialField:
+    """`solve_radial_field` of inputs already checked as it checks them (hopper.flow.discharge.radial_field_checked,
+    hopper.stress.walls.wall_loads_checked); NoRadialField where no radial field exists."""
+    return _solve(problem_checked(phi, phi_w, half_angle, geometry, rtol), phi, phi_w, half_angle, geometry,
+                  integrator)
+
+
+def _solve(p: Problem, phi: float, phi_w: float, half_angle: float, geometry: str,
+           integrator: Callable | None) -> RadialField:
+    """The radial field of the Problem p (phi, phi_w, half_angle in degrees as given, for the result)."""
     G = Shooter(p, integrator or kernels.integrate)
     root, _ = find_root(G, p)
     if root is None:

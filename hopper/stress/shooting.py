@@ -88,10 +88,13 @@ class Shooter:
 def make_problem(phi: float, phi_w: float, half_angle: float, geometry: str, rtol: float) -> Problem:
     """Validate degrees-in inputs once and return the radian Problem."""
     phi, phi_w = friction_pair(phi, phi_w)
-    m = GEOMETRY_M[check_geometry(geometry)]
-    half_angle = half_angle_check(half_angle)
-    rtol = in_open_range("rtol", rtol, 1e-15, 1e-2)
-    return Problem(math.radians(phi), math.radians(phi_w), math.radians(half_angle), m, rtol)
+    geometry = check_geometry(geometry)
+    return problem_checked(phi, phi_w, half_angle_check(half_angle), geometry, in_open_range("rtol", rtol, 1e-15, 1e-2))
+
+
+def problem_checked(phi: float, phi_w: float, half_angle: float, geometry: str, rtol: float) -> Problem:
+    """The radian Problem of degrees-in inputs already checked as `make_problem` checks them."""
+    return Problem(math.radians(phi), math.radians(phi_w), math.radians(half_angle), GEOMETRY_M[geometry], rtol)
 
 
 @dataclass(frozen=True)

@@ -49,7 +49,12 @@ def passive_wall_ratio(phi: float, phi_w: float, half_angle: float) -> float:
     vertical; all in degrees. Dimensionless.
     """
     phi, phi_w = friction_pair(phi, phi_w)
-    alpha = math.radians(half_angle_check(half_angle))
+    return passive_wall_ratio_checked(phi, phi_w, half_angle_check(half_angle))
+
+
+def passive_wall_ratio_checked(phi: float, phi_w: float, half_angle: float) -> float:
+    """`passive_wall_ratio` of angles already checked as it checks them (hopper.stress.walls.wall_loads_checked)."""
+    alpha = math.radians(half_angle)
     sin_phi = math.sin(math.radians(phi))
     eps = math.radians(phi_w) + math.asin(math.sin(math.radians(phi_w)) / sin_phi)
     return (1.0 + sin_phi * math.cos(eps)) / (1.0 - sin_phi * math.cos(2.0 * alpha + eps))

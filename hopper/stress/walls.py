@@ -27,8 +27,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from hopper.errors import InvalidInput
 from hopper.stress.janssen import GRAVITY, JAKY_SOURCE, JanssenBin, jaky_lateral_ratio
-from hopper.stress.radial import solve_radial_field
-from hopper.stress.slice import HopperSlice, passive_wall_ratio, radial_wall_ratio
+from hopper.stress.radial import solve_radial_field_checked
+from hopper.stress.slice import HopperSlice, passive_wall_ratio_checked, radial_wall_ratio
 from hopper.validation import (MAX_ROWS, bulk_density, count, finite, friction_pair, geometry as check_geometry,
                                half_angle as half_angle_check, in_open_range, length)
 
@@ -256,12 +256,23 @@ def wall_loads(phi: float, phi_w: float, half_angle: float, geometry: str, outle
     bin_height_m = length("bin_height", bin_height_m)
     density_kg_m3 = bulk_density(density_kg_m3)
     rows = count("rows", rows, 2, MAX_ROWS)
+    if lateral_ratio is not None:
+        lateral_ratio = in_open_range("lateral_ratio", lateral_ratio, 0.0, 10.0)
+    return wall_loads_checked(phi, phi_w, half_angle, geometry, outlet_m, bin_width_m, bin_height_m, density_kg_m3,
+                              rows, lateral_ratio)
+
+
+def wall_loads_checked(phi: float, phi_w: float, half_angle: float, geometry: str, outlet_m: float,
+                       bin_width_m: float, bin_height_m: float, density_kg_m3: float, rows: int = 11,
+                       lateral_ratio: float | None = None) -> WallLoads:
+    """`wall_loads` of inputs already checked as it checks them (a hopper.scene.DesignScene's values, read within
+    the same ranges of hopper.validation): no check is repeated on the design's path."""
     if lateral_ratio is None:
         lateral_ratio, k_source = jaky_lateral_ratio(phi), JAKY_SOURCE
     else:
-        lateral_ratio, k_source = in_open_range("lateral_ratio", lateral_ratio, 0.0, 10.0), "given by the user"
+        k_source = "given by the user"
 
-    field = solve_radial_field(phi, phi_w, half_angle, geometry=geometry, rtol=1e-10)
+    field = solve_radial_field_checked(phi, phi_w, half_angle, geometry=geometry, rtol=1e-10)
     wall_normal = finite("wall_normal", field.wall_normal)
     tan_alpha = math.tan(math.radians(half_angle))
     y_transition = 0.5 * bin_width_m / tan_alpha
@@ -275,7 +286,7 @@ def wall_loads(phi: float, phi_w: float, half_angle: float, geometry: str, outle
     def hopper_slice(wall_ratio: float) -> HopperSlice:
         return HopperSlice(geometry, half_angle, phi_w, wall_ratio, density_kg_m3, y_transition, surcharge)
 
-    passive = hopper_slice(passive_wall_ratio(phi, phi_w, half_angle))
+    passive = hopper_slice(passive_wall_ratio_checked(phi, phi_w, half_angle))
     radial_slice = hopper_slice(radial_wall_ratio(wall_normal, phi_w, half_angle, geometry))
     bin_normal = janssen.wall_normal_pa(depth)
 
