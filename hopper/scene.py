@@ -21,7 +21,9 @@ Tables and keys (units in brackets; defaults in parentheses; docs/reference.md f
             check reads the contact stiffness from [contact])
 
 Unknown tables and keys, missing required values, wrong types and out-of-range values are refused with a message
-that names the key and the allowed range (InvalidInput). A DEM scene (with [scene] dimension) is refused with the
+that names the key and the allowed range (InvalidInput); the fields are read with hopper.schema, and each number's
+range is the API's own (hopper.validation: LENGTH_RANGE, DENSITY_RANGE, ...), so a value the API takes a scene
+takes. A DEM scene (with [scene] dimension) is refused with the
 command that runs it.
 """
 from __future__ import annotations

@@ -72,25 +72,24 @@ def write_json(path: str, data: dict, what: str) -> None:
     files.write_text(path, json.dumps(data, indent=2, ensure_ascii=False) + "\n", what)
 
 
-#: the range each calibration value must lie in: (low, high, whether low itself is allowed); the bulk density is
-#: checked as every other bulk density is (hopper.validation.bulk_density)
-CALIBRATION_RANGES = {"phi": (0.0, 90.0, False), "phi_error": (0.0, 90.0, True), "phi_w": (0.0, 90.0, True),
-                      "phi_w_error": (0.0, 90.0, True), "solid_fraction": (0.0, 1.0, False)}
+#: an angle's error (deg): from 0 to below a right angle
+ANGLE_ERROR_RANGE = validation.Range(0.0, 90.0, "°", (True, False))
+#: the range each calibration value must lie in: the angles' and the bulk density's are the API's
+#: (hopper.validation), the solid fraction lies in (0, 1)
+CALIBRATION_RANGES = {"phi": validation.FRICTION_ANGLE_RANGE, "phi_error": ANGLE_ERROR_RANGE,
+                      "phi_w": validation.WALL_FRICTION_RANGE, "phi_w_error": ANGLE_ERROR_RANGE,
+                      "solid_fraction": validation.Range(0.0, 1.0, "", (False, False)),
+                      "bulk_density": validation.DENSITY_RANGE}
 
 
 def check_calibration(data: dict, where: str) -> dict:
-    """`data` if it has every CALIBRATION_KEYS value, a finite number in its CALIBRATION_RANGES (the bulk density in
-    hopper.validation.DENSITY_RANGE); else InvalidInput naming `where` and the key."""
+    """`data` if it has every CALIBRATION_KEYS value, a finite number in its CALIBRATION_RANGES; else InvalidInput
+    naming `where` and the key."""
     for key in CALIBRATION_KEYS:
         value = data.get(key)
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
             raise InvalidInput(f"{where}: {key} is missing or not a number (phi_w needs the wall test)")
-        if key == "bulk_density":
-            validation.bulk_density(value, f"{where}: bulk_density")
-            continue
-        low, high, closed = CALIBRATION_RANGES[key]
-        if not ((low <= value if closed else low < value) and value < high):
-            raise InvalidInput(f"{where}: {key} = {value:g} is outside {'[' if closed else '('}{low:g}, {high:g})")
+        CALIBRATION_RANGES[key].check(f"{where}: {key}", value)
     return data
 
 

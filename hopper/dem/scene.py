@@ -43,8 +43,10 @@ Tables and keys (defaults in brackets; see examples/dem-wedge.toml):
 [measure]       window [[0.1, 0.6]]: fractions of the initial mass discharged, in [0, 1] (above 1 only with
                 run.reinsert), fields [true], cell [2 d], mass_flow_threshold [0.3: Johanson's mass-flow index], band [2 d], blocks [8]
 
-Every user error raises InvalidInput naming the key (e.g. "particles.diameter must be positive"). Numbers must be
-TOML numbers (not strings or booleans); each table is read by hopper.dem.scene_schema. Before anything is allocated
+Every user error raises InvalidInput naming the key (e.g. "particles.diameter = 0 m is outside its physical range
+[1e-09 m, 10000 m]": the lengths, the particle density and gravity are held to the physical ranges of
+hopper.validation, as in a design scene and the API). Numbers must be TOML numbers (not strings or booleans); each
+table is read by hopper.dem.scene_schema. Before anything is allocated
 a scene is checked against the machine: the memory it needs and the work it may take (hopper.dem.budget), the
 distance a particle may move in one step (MAX_STEP_FRACTION of the smallest radius) and the static overlap its
 weight presses into the contacts (MAX_STATIC_OVERLAP of the smallest diameter); the message says which limit and

@@ -17,7 +17,7 @@ from hopper.dem.contact import DASHPOT_ONSETS, FRICTION_LIMITS, TANGENTIAL_HISTO
 from hopper.dem.walls import Wall, wall_distance
 from hopper.errors import InvalidInput
 from hopper.schema import boolean, choice, integer, number
-from hopper.validation import GEOMETRIES
+from hopper.validation import DENSITY_RANGE, GEOMETRIES, GRAVITY_RANGE, LENGTH_RANGE
 
 #: standard acceleration of gravity, m/s² (3rd CGPM, 1901)
 STANDARD_GRAVITY = 9.80665
@@ -149,7 +149,7 @@ def _geometry(ho: dict, dim: int, d_max: float) -> tuple[str, float | None, str 
         return geometry, None, None
     if "depth" not in ho:
         raise InvalidInput("missing key hopper.depth (a 3D wedge's length along the slot, m)")
-    depth = number(ho, "hopper", "depth", positive=True)
+    depth = number(ho, "hopper", "depth", bounds=LENGTH_RANGE)
     boundary = choice(ho, "hopper", "depth_boundary", DEPTH_BOUNDARIES, "periodic")
     if boundary == "walls" and depth <= d_max:
         raise InvalidInput(f"hopper.depth = {depth:g} m must be longer than the largest particle ({d_max:g} m) "
@@ -168,17 +168,17 @@ def read_scene(data: dict) -> dict:
     if isinstance(dim, bool) or not isinstance(dim, int) or dim not in (2, 3):
         raise InvalidInput(f"scene.dimension must be the integer 2 (discs, wedge) or 3 (spheres, cone), got {dim!r}")
     seed = integer(sc, "scene", "seed", 0, minimum=0)
-    gravity = number(sc, "scene", "gravity", STANDARD_GRAVITY, positive=True)
+    gravity = number(sc, "scene", "gravity", STANDARD_GRAVITY, bounds=GRAVITY_RANGE)
     pa = _table(data, "particles")
     count = integer(pa, "particles", "count")
-    diameter = number(pa, "particles", "diameter", positive=True)
+    diameter = number(pa, "particles", "diameter", bounds=LENGTH_RANGE)
     dispersity = number(pa, "particles", "dispersity", 0.0, nonneg=True)
     if dispersity >= 1:
         raise InvalidInput(f"particles.dispersity must be below 1, got {dispersity:g}")
-    density = number(pa, "particles", "density", positive=True)
+    density = number(pa, "particles", "density", bounds=DENSITY_RANGE)
     law, wall_law, hertz_speed = contact_laws(data)
     ho = _table(data, "hopper")
-    outlet = number(ho, "hopper", "outlet", positive=True)
+    outlet = number(ho, "hopper", "outlet", bounds=LENGTH_RANGE)
     bin_height = number(ho, "hopper", "bin_height", 0.0, nonneg=True)
     d_max = diameter * (1 + dispersity)
     half = schema.half_angle(ho, "hopper")
@@ -187,7 +187,7 @@ def read_scene(data: dict) -> dict:
             raise InvalidInput("hopper.height: a flat-bottomed bin (half_angle = 90) has no converging section")
         if "width" not in ho:
             raise InvalidInput("missing key hopper.width (needed with half_angle = 90)")
-        width = number(ho, "hopper", "width", positive=True)
+        width = number(ho, "hopper", "width", bounds=LENGTH_RANGE)
         if width <= outlet:
             raise InvalidInput(f"hopper.width = {width:g} m must exceed hopper.outlet = {outlet:g} m")
         if bin_height <= 0:
@@ -198,7 +198,7 @@ def read_scene(data: dict) -> dict:
             raise InvalidInput("hopper.width is only for flat-bottomed bins (half_angle = 90)")
         if "height" not in ho:
             raise InvalidInput("missing key hopper.height")
-        height = number(ho, "hopper", "height", positive=True)
+        height = number(ho, "hopper", "height", bounds=LENGTH_RANGE)
         width = None
     if outlet <= d_max:
         raise InvalidInput(f"hopper.outlet = {outlet:g} m must be wider than the largest particle ({d_max:g} m)")

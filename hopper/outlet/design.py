@@ -40,8 +40,8 @@ from hopper.outlet.arching import SOURCES as ARCHING_SOURCES
 from hopper.outlet.arching import FlowFactor, arching_function, flow_factor
 from hopper.outlet.flowfunction import FlowFunction, WallFriction
 from hopper.stress import brent
-from hopper.validation import bulk_density, friction_pair, geometry as check_geometry, half_angle as check_half_angle
-from hopper.validation import in_open_range, length
+from hopper.validation import FRICTION_ANGLE_RANGE, bulk_density, friction_pair, geometry as check_geometry
+from hopper.validation import half_angle as check_half_angle, length
 
 FLOW_PATTERNS = ("mass", "funnel")
 RATHOLE_PHI_RANGE = (30.0, 70.0)
@@ -187,7 +187,7 @@ def outlet_design(phi: float, wall_friction: WallFriction | float, half_angle: f
     """
     geometry = check_geometry(geometry)
     wall = wall_friction if isinstance(wall_friction, WallFriction) else WallFriction(angle=wall_friction)
-    phi = in_open_range("phi", phi, 0.0, 90.0, "°")
+    phi = FRICTION_ANGLE_RANGE.check("phi", phi)
     for _, phi_w in wall.points or ((None, wall.angle),):
         friction_pair(phi, phi_w)
     half_angle = check_half_angle(half_angle)

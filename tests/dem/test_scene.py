@@ -168,7 +168,7 @@ def test_hertz_time_step_uses_the_reference_speed():
 
 @pytest.mark.parametrize("changes, message", [
     ({"hopper__depth": None}, "missing key hopper.depth"),
-    ({"hopper__depth": -4.0}, "hopper.depth must be positive"),
+    ({"hopper__depth": -4.0}, r"hopper.depth = -4 m is outside its physical range \[1e-09 m, 10000 m\]"),
     ({"hopper__depth_boundary": "open"}, "hopper.depth_boundary must be one of 'periodic', 'walls'"),
     ({"hopper__geometry": "slot"}, "hopper.geometry must be one of 'cone', 'wedge'"),
     # the cell list needs 3 cells of d_max + skin = 1.1 + 0.22 along the period: 3.96 (d = 1)
@@ -223,3 +223,20 @@ def test_the_slot_geometry():
     assert ends == [("plane", (0.0, -2.0, 0.0), (0.0, 1.0, 0.0)), ("plane", (0.0, 2.0, 0.0), (0.0, -1.0, 0.0))]
     plug = periodic.walls()[periodic.plug_index]
     assert (plug.kind, plug.b) == ("plane", (0.0, 0.0, 1.0))
+
+
+@pytest.mark.parametrize("changes, key, bounds", [
+    ({"particles__density": 5e-4}, "particles.density", "[0.001 kg/m³, 30000 kg/m³]"),
+    ({"particles__diameter": 2e4}, "particles.diameter", "[1e-09 m, 10000 m]"),
+    ({"hopper__outlet": 2e4}, "hopper.outlet", "[1e-09 m, 10000 m]"),
+    ({"scene__gravity": 2e3}, "scene.gravity", "[0.001 m/s², 1000 m/s²]"),
+    ({"hopper__half_angle": 0.005}, "hopper.half_angle", "[0.01°, 90°), or 90 for a flat-bottomed bin"),
+])
+def test_a_dem_scene_holds_its_quantities_to_the_ranges_of_the_api_and_the_design_scene(changes, key, bounds):
+    """The DEM's particles, hopper and gravity take the physical ranges of hopper.validation, as a design scene
+    (whose [material] gives the DEM its particles) and the API do: a value one of them refuses, the DEM refuses."""
+    from hopper.dem.scene_schema import read_scene
+
+    with pytest.raises(InvalidInput) as caught:
+        read_scene(edit(**changes))
+    assert f"{key} = " in str(caught.value) and bounds in str(caught.value)
