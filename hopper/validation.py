@@ -130,7 +130,7 @@ FLUID_DENSITY_RANGE = Range(0.0, 3e4, " kg/m³")
 """The interstitial fluid's density (kg/m³): 0 for a vacuum, up to the densest liquid."""
 VISCOSITY_RANGE = Range(1e-7, 1e3, " Pa s")
 """The interstitial fluid's dynamic viscosity (Pa s): wide bounds around air's 1.79e-5 Pa s (hopper.scene.
-AIR_VISCOSITY), from below any gas to a very viscous liquid, that keep the regime checks' numbers finite."""
+AIR_VISCOSITY), the design scene's since it took a fluid (only a scene gives one)."""
 GRAVITY_RANGE = Range(1e-3, 1e3, " m/s²")
 """Gravitational accelerations (m/s²): from a small asteroid to a centrifuge at 100 g."""
 FLOW_RATE_RANGE = Range(1e-15, 1e6)
