@@ -317,7 +317,7 @@ def wall_loads(scene: DesignScene, pattern: str) -> tuple[str, dict, object]:
 
 def outlet(scene: DesignScene, pattern: str) -> tuple[str, dict]:
     """Jenike's outlet design for the flow pattern found."""
-    from hopper.outlet.design import outlet_design
+    from hopper.outlet.design import outlet_design_checked
 
     m, h = scene.material, scene.hopper
     funnel = pattern == "funnel"
@@ -326,8 +326,8 @@ def outlet(scene: DesignScene, pattern: str) -> tuple[str, dict]:
         if h.bin_width is None or h.bin_height is None:
             raise InvalidInput("the funnel-flow outlet design (ratholes) needs hopper.bin_width and hopper.bin_height")
         bin_ = {"bin_width": h.bin_width, "bin_height": h.bin_height}
-    design = outlet_design(m.phi, m.wall_friction, min(h.half_angle, 89.99), h.geometry, m.flow_function,
-                           m.bulk_density, "funnel" if funnel else "mass", **bin_)
+    design = outlet_design_checked(m.phi, m.wall_friction, min(h.half_angle, 89.99), h.geometry, m.flow_function,
+                                   m.bulk_density, "funnel" if funnel else "mass", **bin_)
     return design.to_dict()["method"], {k: v for k, v in design.to_dict().items()
                                         if k not in ("model", "geometry", "phi", "half_angle", "density")}
 

@@ -456,6 +456,7 @@ def _count_friction_checks(monkeypatch) -> list:
     """Every call of hopper.validation.friction_pair from here on, under each name the solvers on the discharge
     and wall-load paths bind it by (they import it by name)."""
     from hopper import validation
+    from hopper.outlet import design as outlet_module
     from hopper.stress import shooting, slice as slice_method, walls
 
     calls, check = [], validation.friction_pair
@@ -464,57 +465,68 @@ def _count_friction_checks(monkeypatch) -> list:
         calls.append((phi, phi_w))
         return check(phi, phi_w)
 
-    for module in (validation, shooting, slice_method, walls):
+    for module in (validation, shooting, slice_method, walls, outlet_module):
         monkeypatch.setattr(module, "friction_pair", counted)
     return calls
 
 
-def test_the_discharge_and_wall_load_steps_check_no_friction_angle_again(monkeypatch):
+MEASURED = {"material": {"phi": 40.0, "wall_friction": [[0.5, 22.0], [8.0, 18.0]], "bulk_density": 1200.0,
+                         "flow_function": [[0.5, 0.4], [2.0, 1.0], [8.0, 2.6]]},
+            "hopper": {"geometry": "cone", "half_angle": 15.0, "outlet": 0.3, "bin_width": 1.2, "bin_height": 2.0}}
+"""A material measured in a shear tester, made up for the tests (not a published one): a wall-friction table and a
+flow function."""
+
+
+def test_the_discharge_wall_load_and_outlet_steps_check_no_friction_angle_again(monkeypatch):
     """The scene's φ and φ_w were checked when it was read (hopper.scene, in the API's ranges): the discharge step
-    (every model and the radial field behind mcjs, solved here afresh), the wall loads and the stagnant-wall check
-    take them as they are. Before, one design of the built-in scene called friction_pair 12 times on these paths
-    (35 in all; the rest are inside hopper.stress.limits and criteria)."""
+    (every model and the radial field behind mcjs, solved here afresh), the wall loads (a table's φ_w searched at the
+    stress it acts at), the outlet design (a flow factor per φ_w) and the stagnant-wall check take them as they are.
+    Before, one design of the built-in scene called friction_pair 12 times on these paths (35 in all; the rest are
+    inside hopper.stress.limits and criteria), and the outlet and wall-load steps more with a table."""
     from hopper import design
     from hopper.flow.discharge import radial_field
 
-    scene = default_scene()
+    scene, measured = default_scene(), scene_from_dict(MEASURED)
     radial_field.cache_clear()  # the field behind mcjs and the stagnant-wall check is solved within the count
     calls = _count_friction_checks(monkeypatch)
     model, result = design.discharge(scene, "mass")
     assert [r["model"] for r in result["results"] if r["applies"]] and "mcjs" in model
     assert design.wall_loads(scene, "mass")[1]["peak_wall_normal_stress"] > 0
     assert design._stagnant_wall(scene.material.phi, scene.material.wall_angle, scene.hopper.half_angle) is None
+    assert design.wall_loads(measured, "mass")[1]["phi_w_stress"] > 0
+    assert design.outlet(measured, "mass")[1]["min_outlet"] > 0
     assert calls == []
 
 
-@pytest.mark.parametrize("call", ["discharge", "wall_loads", "radial_field"])
+@pytest.mark.parametrize("call", ["discharge", "wall_loads", "radial_field", "outlet_design"])
 def test_the_public_functions_behind_the_steps_still_check_the_friction_angles(call, monkeypatch):
     """The API whose checks the design's steps skip is as strict as before: φ_w ≥ φ is a RougherWall, φ = 95° and
-    a negative φ_w are refused, each through friction_pair."""
+    a negative φ_w are refused, through friction_pair (the outlet design refuses those two before it, by φ's range and
+    its WallFriction)."""
     from hopper.errors import InvalidInput, RougherWall
     from hopper.flow.discharge import discharge, radial_field
+    from hopper.outlet.design import outlet_design
+    from hopper.outlet.flowfunction import FlowFunction
     from hopper.stress.walls import wall_loads
 
     run = {"discharge": lambda p, w: discharge("johanson", phi=p, phi_w=w, half_angle=20.0, outlet=0.05),
            "wall_loads": lambda p, w: wall_loads(p, w, 20.0, "cone", 0.05, 0.3, 0.6, 1520.0),
-           "radial_field": lambda p, w: radial_field(p, w, 20.0, "cone")}[call]
+           "radial_field": lambda p, w: radial_field(p, w, 20.0, "cone"),
+           "outlet_design": lambda p, w: outlet_design(p, w, 20.0, "cone", FlowFunction(flowability=4.0))}[call]
     calls = _count_friction_checks(monkeypatch)
     with pytest.raises(RougherWall):
         run(30.0, 30.0)
     for phi, phi_w in ((95.0, 10.0), (30.0, -1.0)):
         with pytest.raises(InvalidInput):
             run(phi, phi_w)
-    assert len(calls) == 3
+    assert len(calls) == (1 if call == "outlet_design" else 3)
 
 
 def test_the_outlet_and_wall_load_steps_build_no_flow_function_or_wall_friction(monkeypatch):
     """The scene's FlowFunction and WallFriction are built (and checked) once, when it is read; the steps use them."""
     from hopper.outlet import flowfunction
 
-    data = {"material": {"phi": 40.0, "wall_friction": [[0.5, 22.0], [8.0, 18.0]], "bulk_density": 1200.0,
-                         "flow_function": [[0.5, 0.4], [2.0, 1.0], [8.0, 2.6]]},
-            "hopper": {"geometry": "cone", "half_angle": 15.0, "outlet": 0.3, "bin_width": 1.2, "bin_height": 2.0}}
-    scene = scene_from_dict(data)
+    scene = scene_from_dict(MEASURED)
     assert isinstance(scene.material.wall_friction, flowfunction.WallFriction)
     assert isinstance(scene.material.flow_function, flowfunction.FlowFunction)
     built = []

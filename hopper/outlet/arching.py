@@ -105,6 +105,15 @@ def flow_factor(phi: float, phi_w: float, half_angle: float, geometry: str = "co
     return flow_factor_from_field(solve_radial_field(phi, phi_w, half_angle, geometry, rtol))
 
 
+def flow_factor_checked(phi: float, phi_w: float, half_angle: float, geometry: str = "cone",
+                        rtol: float = 1e-10) -> FlowFactor:
+    """`flow_factor` of inputs already checked as hopper.stress.radial.solve_radial_field checks them (the outlet
+    design's, per φ_w of its wall friction); NoRadialField where there is no radial field."""
+    from hopper.stress.radial import solve_radial_field_checked
+
+    return flow_factor_from_field(solve_radial_field_checked(phi, phi_w, half_angle, geometry, rtol))
+
+
 def flow_factor_grid(phi: float, half_angles, phi_ws, geometry: str = "cone"):
     """ff over half-angles (rows, deg) × φ_w (columns, deg) for a design chart: NaN where there is no radial field.
 

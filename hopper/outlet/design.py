@@ -37,7 +37,7 @@ import numpy as np
 from hopper import defaults
 from hopper.errors import HopperError, InvalidInput, NoRadialField
 from hopper.outlet.arching import SOURCES as ARCHING_SOURCES
-from hopper.outlet.arching import FlowFactor, arching_function, flow_factor
+from hopper.outlet.arching import FlowFactor, arching_function, flow_factor_checked
 from hopper.outlet.flowfunction import FlowFunction, WallFriction
 from hopper.stress import brent
 from hopper.validation import FRICTION_ANGLE_RANGE, bulk_density, friction_pair, geometry as check_geometry
@@ -194,6 +194,17 @@ def outlet_design(phi: float, wall_friction: WallFriction | float, half_angle: f
     density = bulk_density(density)
     if flow_pattern not in FLOW_PATTERNS:
         raise InvalidInput(f"flow_pattern must be one of {', '.join(FLOW_PATTERNS)}, got {flow_pattern!r}")
+    return outlet_design_checked(phi, wall, half_angle, geometry, flow_function, density, flow_pattern, bin_width,
+                                 bin_height, g)
+
+
+def outlet_design_checked(phi: float, wall: WallFriction, half_angle: float, geometry: str,
+                          flow_function: FlowFunction, density: float, flow_pattern: str = "mass",
+                          bin_width: float | None = None, bin_height: float | None = None,
+                          g: float = defaults.GRAVITY) -> OutletDesign:
+    """`outlet_design` of inputs already checked as it checks them (a hopper.scene.DesignScene's: its WallFriction
+    below φ at every point, read within the same ranges of hopper.validation); each φ_w's flow factor is solved
+    without checking φ and φ_w again (hopper.outlet.arching.flow_factor_checked)."""
     H = arching_function(half_angle, geometry)
     common = dict(geometry=geometry, phi=phi, half_angle=half_angle, density=density, flow_pattern=flow_pattern,
                   wall_friction=wall, flow_function=flow_function, arching_function=H)
@@ -205,7 +216,7 @@ def outlet_design(phi: float, wall_friction: WallFriction | float, half_angle: f
     def factor(phi_w: float) -> FlowFactor | NoRadialField:
         if phi_w not in factors:
             try:
-                factors[phi_w] = flow_factor(phi, phi_w, half_angle, geometry)
+                factors[phi_w] = flow_factor_checked(phi, phi_w, half_angle, geometry)
             except NoRadialField as exc:
                 factors[phi_w] = exc
         return factors[phi_w]
