@@ -43,8 +43,10 @@ Tables and keys (defaults in brackets; see examples/dem-wedge.toml):
 [measure]       window [[0.1, 0.6]]: fractions of the initial mass discharged, in [0, 1] (above 1 only with
                 run.reinsert), fields [true], cell [2 d], mass_flow_threshold [0.3: Johanson's mass-flow index], band [2 d], blocks [8]
 
-Every user error raises InvalidInput naming the key (e.g. "particles.diameter must be positive"). Numbers must be
-TOML numbers (not strings or booleans); each table is read by hopper.dem.scene_schema. Before anything is allocated
+Every user error raises InvalidInput naming the key (e.g. "particles.diameter = 0 m is outside its physical range
+[1e-09 m, 10000 m]": the lengths, the particle density and gravity are held to the physical ranges of
+hopper.validation, as in a design scene and the API). Numbers must be TOML numbers (not strings or booleans); each
+table is read by hopper.dem.scene_schema. Before anything is allocated
 a scene is checked against the machine: the memory it needs and the work it may take (hopper.dem.budget), the
 distance a particle may move in one step (MAX_STEP_FRACTION of the smallest radius) and the static overlap its
 weight presses into the contacts (MAX_STATIC_OVERLAP of the smallest diameter); the message says which limit and
@@ -55,7 +57,6 @@ from __future__ import annotations
 import copy
 import json
 import math
-import tomllib
 from dataclasses import dataclass
 
 import numpy as np
@@ -68,6 +69,7 @@ from hopper.dem.scene_schema import read_scene
 from hopper.dem.system import INERTIA_FACTOR, System, particle_mass
 from hopper.dem.walls import Wall, pack
 from hopper.errors import InvalidInput
+from hopper.schema import read_toml
 
 # Resource and sanity limits (conventions of this package, not literature values):
 #: a particle may move at most this fraction of the smallest radius in one step (faster ones pass through contacts)
@@ -450,16 +452,5 @@ def scene_from_dict(data: dict) -> Scene:
 
 
 def load_scene(path: str) -> Scene:
-    """Read and validate a scene TOML file (UTF-8 text)."""
-    try:
-        with open(path, "rb") as fh:
-            data = tomllib.load(fh)
-    except FileNotFoundError:
-        raise InvalidInput(f"scene file {path!r} not found") from None
-    except OSError as exc:
-        raise InvalidInput(f"scene file {path!r} cannot be read: {exc.strerror or exc}") from None
-    except UnicodeDecodeError:
-        raise InvalidInput(f"scene file {path!r} is not UTF-8 text (TOML files are UTF-8)") from None
-    except tomllib.TOMLDecodeError as exc:
-        raise InvalidInput(f"scene file {path!r} is not valid TOML: {exc}") from None
-    return scene_from_dict(data)
+    """Read and validate a scene TOML file (UTF-8 text; hopper.schema.read_toml)."""
+    return scene_from_dict(read_toml(path))
