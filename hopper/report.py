@@ -65,6 +65,7 @@ def _figures(design) -> list[tuple[str, str, object]]:
     import numpy as np
 
     from hopper.charts.discharge import discharge_chart
+    from hopper.charts.layout import legend_below
     from hopper.flow import MODELS
 
     scene = design.scene
@@ -86,7 +87,7 @@ def _figures(design) -> list[tuple[str, str, object]]:
         fig.axes[0].plot([m.wall_angle] if h.geometry == "cone" else [h.half_angle],
                          [h.half_angle] if h.geometry == "cone" else [m.wall_angle], "*", color="k", markersize=14,
                          label="this design")
-        _legend_below(fig)
+        legend_below(fig)  # a legend inside covered the chart's FUNNEL FLOW label
         figures.append(("mass_flow", caption, fig))
     loads = design.steps["wall_loads"].detail if "wall_loads" in design.steps else None
     if loads is not None:  # the profile the design's wall loads were read from (None: Janssen's bin alone)
@@ -110,14 +111,6 @@ def _figures(design) -> list[tuple[str, str, object]]:
         chart.figure.axes[0].legend(fontsize="small", ncol=2)
     figures.append(("discharge", "Dimensionless discharge against half-angle, every model", chart.figure))
     return figures
-
-
-def _legend_below(figure) -> None:
-    """The legend of the figure's axes under the plot (a legend inside covered the chart's FUNNEL FLOW label)."""
-    ax = figure.axes[0]
-    if ax.get_legend() is not None:
-        ax.get_legend().remove()
-    figure.legend(*ax.get_legend_handles_labels(), loc="outside lower center", ncol=3, fontsize="x-small")
 
 
 def _png(figure) -> bytes:

@@ -67,6 +67,24 @@ def test_the_report_draws_the_wall_loads_the_design_computed(tmp_path, monkeypat
     np.testing.assert_allclose(line.get_xdata(), profile.wall_normal_kpa[np.asarray(profile.region) == "hopper"])
 
 
+def test_the_report_draws_each_chart_once(tmp_path, monkeypatch):
+    """Saving a chart draws it once: no measuring pass of a layout engine (constrained layout drew every chart
+    twice, docs/benchmarks.md "Start-up")."""
+    from matplotlib.figure import Figure
+
+    from hopper.report import write_report
+
+    drawn, draw = [], Figure.draw
+
+    def counted(self, renderer):
+        drawn.append(id(self))
+        return draw(self, renderer)
+
+    monkeypatch.setattr(Figure, "draw", counted)
+    written = write_report(run_design(default_scene()), str(tmp_path / "report.html"))
+    assert len(written["charts"]) == 4 and len(drawn) == 4 and len(set(drawn)) == 4
+
+
 def test_a_report_path_that_cannot_be_written_is_refused_before_the_work(tmp_path, user_error):
     user_error(CliRunner().invoke(main, ["design", "--report", str(tmp_path / "r.pdf")]), "extension")
     user_error(CliRunner().invoke(main, ["design", "--report", str(tmp_path / "missing" / "r.html")]), "directory")

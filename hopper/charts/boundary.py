@@ -10,6 +10,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from hopper import validation
+from hopper.charts.layout import single_axes
 from hopper.errors import NoMassFlowLimit, NoRadialField
 from hopper.stress.limits import arnold_mclean_half_angle, critical_half_angle, plane_flow_limit
 
@@ -32,8 +33,7 @@ def boundary_chart(phis=(30.0, 40.0, 50.0, 60.0), phi_ws=None, geometry: str = "
     phi_ws = np.arange(0.0, 40.01, 2.5) if phi_ws is None else np.array([validation.wall_friction(w) for w in phi_ws])
     if geometry == "wedge":
         plane_flow_limit(phis[0], phi_ws[0])  # raises NoMassFlowLimit: no plane-flow boundary
-    figure = Figure(figsize=(7.0, 5.0), layout="constrained")
-    ax = figure.add_subplot()
+    figure, ax = single_axes(7.0, 5.0)
     top = 0.0
     for colour, phi in zip(("tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown"), phis):
         limit = _curve(lambda p, w: critical_half_angle(p, w, "cone"), phi, phi_ws)

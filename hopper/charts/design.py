@@ -7,6 +7,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from hopper import validation
+from hopper.charts.layout import single_axes
 from hopper.errors import HopperError, InvalidInput
 
 FF_LEVELS = (1.2, 1.3, 1.4, 1.6, 1.8, 2.0, 2.5, 3.0, 4.0, 6.0, 10.0)
@@ -26,8 +27,7 @@ def design_chart(phi: float, geometry: str, half_angles, phi_ws, design=None) ->
         raise InvalidInput("a design chart needs at least two half-angles and two wall friction angles (ranges "
                            "start:stop:step)")
     grid = flow_factor_grid(phi, half_angles, phi_ws, geometry)
-    figure = Figure(figsize=(7.5, 5.5), layout="constrained")
-    ax = figure.add_subplot()
+    figure, ax = single_axes(7.5, 5.5)
     if np.any(np.isfinite(grid)):
         lines = ax.contour(half_angles, phi_ws, grid.T, levels=[v for v in FF_LEVELS if np.nanmin(grid) < v <
                                                                 np.nanmax(grid)], colors="k", linewidths=1.0)

@@ -9,6 +9,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from hopper import validation
+from hopper.charts.layout import single_axes
 from hopper.flow import measured
 from hopper.flow.correlations import BEVERLOO_K_SPHERES
 from hopper.flow.discharge import MODELS, dimensionless
@@ -37,8 +38,7 @@ def discharge_chart(phis=(20.0, 25.0), phi_w: float = 15.0, geometry: str = "con
     phis = [validation.friction_pair(phi, phi_w)[0] for phi in phis]  # every curve's φ above φ_w
     phi_w = validation.wall_friction(phi_w)
     models = [m for m in models if m != "beverloo" or (outlet is not None and particle_diameter is not None)]
-    figure = Figure(figsize=(7.5, 5.0), layout="constrained")
-    ax = figure.add_subplot()
+    figure, ax = single_axes(7.5, 5.0)
     colours = dict(zip(phis, ("tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange")))
     scores = []
     for phi in phis:

@@ -9,6 +9,7 @@ import numpy as np
 from matplotlib.colors import LogNorm
 from matplotlib.figure import Figure
 
+from hopper.charts.layout import single_axes
 from hopper.errors import HopperError
 from hopper.flow.discharge import radial_field
 
@@ -76,8 +77,7 @@ def velocity_profile_figure(phi: float, phi_w: float, half_angle: float, geometr
     it does not solve it again)."""
     field = radial_field(phi, phi_w, half_angle, geometry)
     xi = np.linspace(0.0, 1.0, 101)
-    figure = Figure(figsize=(6.0, 4.0), layout="constrained")
-    ax = figure.add_subplot()
+    figure, ax = single_axes(6.0, 4.0)
     ax.plot(xi, field.velocity(xi * field.theta_w), "-", color="tab:blue")
     ax.set_xlabel("θ / θ_w (axis 0, wall 1)")
     ax.set_ylabel("radial velocity f(θ) / f(0)")

@@ -2,14 +2,14 @@
 import numpy as np
 from matplotlib.figure import Figure
 
+from hopper.charts.layout import single_axes
 from hopper.stress.walls import WallLoads
 
 
 def wall_stress_figure(loads: WallLoads) -> Figure:
     """Figure of sigma_n (kPa, x) against height above the apex (m, y): hopper by the radial field and by the slice
     method, bin by Janssen, the switch stress marked at the transition."""
-    fig = Figure(figsize=(6.4, 6.0), layout="constrained")
-    ax = fig.add_subplot()
+    fig, ax = single_axes(6.4, 6.0)
     region = np.asarray(loads.region)
     hopper, bin_ = region == "hopper", region == "bin"
     y = loads.heights_m
