@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
-from hopper.errors import SolverFailure
+from hopper.errors import InvalidInput, SolverFailure
 
 _EPS = 2.220446049250313e-16
 _GOLDEN = 0.5 * (3.0 - math.sqrt(5.0))
@@ -65,11 +65,21 @@ def root(f: Callable[[float], float], a: float, b: float, xtol: float = 2e-12, r
     raise SolverFailure(f"root: Brent's method did not converge in {maxiter} iterations on [{a:.6g}, {b:.6g}]")
 
 
-def minimize(f: Callable[[float], float], a: float, b: float, xatol: float = 1e-5,
-             maxiter: int = 500) -> tuple[float, float]:
-    """(x, f(x)) of a local minimum of f on [a, b], x to within sqrt(ε)|x| + xatol/3 (Brent's localmin)."""
-    x = w = v = a + _GOLDEN * (b - a)
-    fx = fw = fv = f(x)
+def minimize(f: Callable[[float], float], a: float, b: float, xatol: float = 1e-5, maxiter: int = 500,
+             start: tuple[float, float] | None = None) -> tuple[float, float]:
+    """(x, f(x)) of a local minimum of f on [a, b], x to within sqrt(ε)|x| + xatol/3 (Brent's localmin).
+
+    `start` = (x0, f(x0)), a point inside (a, b) where f is already known (the lowest of a bracketing scan), is the
+    first point instead of the golden-section one: one evaluation fewer, and the search begins where f is lowest."""
+    if start is None:
+        x = a + _GOLDEN * (b - a)
+        fx = f(x)
+    else:
+        x, fx = start
+        if not a < x < b:
+            raise InvalidInput(f"minimize: the start {x!r} is not inside ({a!r}, {b!r})")
+    w = v = x
+    fw = fv = fx
     d = e = 0.0
     for _ in range(maxiter):
         middle = 0.5 * (a + b)

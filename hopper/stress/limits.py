@@ -204,7 +204,7 @@ def descent_limit(phi: float, phi_w: float, theta_ref: float, rtol: float) -> fl
         if i == len(samples) - 1:  # rising up to the plateau: the limit is the s(0) → 0 one
             return samples[i][1]
         _, minus_theta = brent.minimize(lambda u: -theta_down(u), samples[i - 1][0], samples[i + 1][0],
-                                        xatol=_DESCENT_LN_XTOL)
+                                        xatol=_DESCENT_LN_XTOL, start=(samples[i][0], -samples[i][1]))
     except _Unvouched:
         return None
     return max(samples[i][1], -minus_theta)

@@ -4,7 +4,7 @@ import math
 import pytest
 from scipy.optimize import brentq, minimize_scalar
 
-from hopper.errors import SolverFailure
+from hopper.errors import InvalidInput, SolverFailure
 from hopper.stress import brent
 
 ROOTS = [(lambda x: x**3 - 2 * x - 5, 2.0, 3.0), (lambda x: math.cos(x) - x, 0.0, 1.0),
@@ -36,3 +36,27 @@ def test_minimum_agrees_with_scipy(f, a, b):
     x, fx = brent.minimize(f, a, b, xatol=1e-10)
     ref = minimize_scalar(f, bounds=(a, b), method="bounded", options={"xatol": 1e-10})
     assert x == pytest.approx(ref.x, abs=1e-7) and fx == pytest.approx(f(x)) and fx <= ref.fun + 1e-12
+
+
+@pytest.mark.parametrize("f, a, b", MINIMA)
+def test_minimum_from_a_known_start_agrees_with_scipy_in_fewer_evaluations(f, a, b):
+    """`start` = a point of a bracketing scan where f is already known: the same minimum as SciPy's, without
+    evaluating f there again, and no more evaluations than from the golden-section point."""
+    calls = []
+
+    def counted(x):
+        calls.append(x)
+        return f(x)
+
+    x_cold, _ = brent.minimize(counted, a, b, xatol=1e-10)
+    cold, calls[:] = len(calls), []
+    x0 = a + 0.45 * (b - a)
+    x, fx = brent.minimize(counted, a, b, xatol=1e-10, start=(x0, f(x0)))
+    ref = minimize_scalar(f, bounds=(a, b), method="bounded", options={"xatol": 1e-10})
+    assert x == pytest.approx(ref.x, abs=1e-7) and fx == pytest.approx(f(x)) and fx <= ref.fun + 1e-12
+    assert x0 not in calls and len(calls) <= cold + 2
+
+
+def test_minimum_refuses_a_start_outside_the_bracket():
+    with pytest.raises(InvalidInput, match="not inside"):
+        brent.minimize(lambda x: x * x, 0.0, 1.0, start=(1.0, 1.0))

@@ -231,6 +231,37 @@ def test_descent_limit_agrees_with_the_bisection_on_existence(phi, phi_w):
     assert math.degrees(fast) == pytest.approx(limits.bisection_limit(phi, phi_w), abs=1e-3)
 
 
+def test_the_descent_search_starts_brent_at_its_best_sample(monkeypatch):
+    """Brent's maximisation of θ_down starts at the bracket's best sample, already integrated, instead of a fresh
+    golden-section point: the same limits (to 1e-5°; θ_down is flat at its maximum) on DESCENT_CASES and the table's
+    corners, with fewer integrations than the search started from the golden-section point."""
+    cases = DESCENT_CASES + [(59.0, 29.0), (30.0, 29.0), (45.0, 0.0)]
+    count = [0]
+    real_descent, real_minimize = limits.kernels.descent, limits.brent.minimize
+
+    def counted(*args):
+        count[0] += 1
+        return real_descent(*args)
+
+    def golden_start(f, a, b, xatol, start):  # the search as it was: Brent from its own first point
+        return real_minimize(f, a, b, xatol=xatol)
+
+    monkeypatch.setattr(limits.kernels, "descent", counted)
+
+    def limits_and_count():
+        count[0] = 0
+        found = [limits.descent_limit(math.radians(phi), math.radians(phi_w),
+                                      limits._start_angle(phi, phi_w, "cone"), 1e-9) for phi, phi_w in cases]
+        return found, count[0]
+
+    warm, warm_count = limits_and_count()
+    monkeypatch.setattr(limits.brent, "minimize", golden_start)
+    cold, cold_count = limits_and_count()
+    assert None not in warm and None not in cold
+    assert [math.degrees(t) for t in warm] == pytest.approx([math.degrees(t) for t in cold], abs=1e-5)
+    assert warm_count < cold_count
+
+
 @pytest.mark.parametrize("phi, phi_w", [(30.0, 10.0), (40.0, 20.0), (60.0, 30.0), (35.0, 34.0)])
 def test_descent_limit_is_the_fold_a_field_just_below_none_just_above(phi, phi_w):
     """At the limit the two roots of the wall condition merge: the shooting finds a field 0.001° below the returned
