@@ -60,24 +60,30 @@ class Problem:
 
 @dataclass
 class Shooter:
-    """Evaluates the wall residual G(x) and counts shots and right-hand-side evaluations."""
+    """Evaluates the wall residual G(x) and counts shots and right-hand-side evaluations.
+
+    Each x is integrated once: a shot asked for again (Brent's method re-evaluates the ends of the bracket the walk
+    found, and the converged x to read its state) is the stored one, the same numbers without the integration."""
 
     problem: Problem
     integrate: Callable = kernels.integrate
     shots: int = 0
     nfev: int = 0
     last: tuple = dc_field(default=())
+    _done: dict = dc_field(default_factory=dict, repr=False)  #: x → the integrator's output for that shot
 
     def __call__(self, x: float) -> float:
         p = self.problem
         s0, psi0 = p.start(x)
         if not 0.0 < s0 < math.inf:  # x at or below x_min: the axis stress would be infinite or negative
             return math.nan
-        atol = 1e-6 * p.rtol * min(1.0, p.theta_w)
-        out = self.integrate(p.theta0, p.theta_w, s0, psi0, p.S, p.m, p.rtol, atol)
-        status, theta_end, s_end, psi_end, _, nfev, _ = out
-        self.shots += 1
-        self.nfev += nfev
+        out = self._done.get(x)
+        if out is None:
+            atol = 1e-6 * p.rtol * min(1.0, p.theta_w)
+            out = self._done[x] = self.integrate(p.theta0, p.theta_w, s0, psi0, p.S, p.m, p.rtol, atol)
+            self.shots += 1
+            self.nfev += out[5]
+        status, psi_end = out[0], out[3]
         self.last = (x, *out)
         if status == outcomes.REACHED:
             return psi_end - p.psi_w
