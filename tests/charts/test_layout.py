@@ -1,6 +1,8 @@
 """Fixed chart margins (hopper/charts/layout.py): every label of the report's charts, and of the charts drawn on the
 same margins, lies inside its figure and clear of the axes and of the other labels (nothing cut off, nothing drawn
 over), with the legend under the axes where the report puts it there."""
+from pathlib import Path
+
 import numpy as np
 import pytest
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -12,7 +14,9 @@ from hopper.charts.design import design_chart
 from hopper.charts.layout import legend_below, single_axes
 from hopper.charts.velocity import velocity_profile_figure
 from hopper.design import run_design
-from hopper.scene import default_scene
+from hopper.scene import default_scene, load
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def _boxes(figure) -> dict:
@@ -57,6 +61,18 @@ def report_figures():
 @pytest.mark.parametrize("key", report.CHART_KEYS)
 def test_every_label_of_the_reports_charts_is_inside_and_clear(report_figures, key):
     _assert_laid_out(report_figures[key])
+
+
+def test_a_tall_silos_charts_are_laid_out_too(tmp_path):
+    """Four-character tick labels (heights to 36 m, stresses to 320 kPa): the cohesive-powder example in an 8 m ×
+    25 m bin."""
+    text = (ROOT / "examples" / "design-cohesive-powder.toml").read_text()
+    scene = tmp_path / "tall.toml"
+    scene.write_text(text.replace("bin_width = 1.0", "bin_width = 8.0").replace("bin_height = 2.0", "bin_height = 25.0"))
+    figures = report._figures(run_design(load(str(scene))))
+    assert len(figures) == 4
+    for _, _, figure in figures:
+        _assert_laid_out(figure)
 
 
 def test_the_mass_flow_legend_sits_under_the_x_label(report_figures):
