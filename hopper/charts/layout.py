@@ -32,8 +32,9 @@ def legend_below(figure: Figure, ncol: int = 3) -> None:
     if ax.get_legend() is not None:
         ax.get_legend().remove()
     handles, labels = ax.get_legend_handles_labels()
+    if not labels:
+        return
     rows = -(-len(labels) // ncol)
-    height = figure.get_figheight()
-    raise_by = (LEGEND_ROW + (rows - 1) * LEGEND_NEXT_ROW) / height if rows else 0.0
+    raise_by = (LEGEND_ROW + (rows - 1) * LEGEND_NEXT_ROW) / figure.get_figheight()
     figure.subplots_adjust(bottom=figure.subplotpars.bottom + raise_by)
     figure.legend(handles, labels, loc="lower center", ncol=ncol, fontsize="x-small")

@@ -70,7 +70,7 @@ class Shooter:
     shots: int = 0
     nfev: int = 0
     last: tuple = dc_field(default=())
-    _done: dict = dc_field(default_factory=dict, repr=False)  #: x → the integrator's output for that shot
+    _done: dict = dc_field(default_factory=dict, repr=False, compare=False)  #: x → the integrator's output
 
     def __call__(self, x: float) -> float:
         p = self.problem

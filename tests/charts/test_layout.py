@@ -104,3 +104,11 @@ def test_a_legend_below_raises_the_axes_by_its_rows(entries, rows):
     boxes = _boxes(figure)
     assert boxes["figure legend 0"].y1 < boxes["x label"].y0
     assert len({round(t.get_window_extent().y0) for t in figure.legends[0].get_texts()}) == rows
+
+
+def test_a_legend_below_without_entries_leaves_the_figure_as_it_was():
+    figure, ax = single_axes(7.0, 5.0)
+    ax.plot([0, 1], [0, 1])
+    bottom = figure.subplotpars.bottom
+    legend_below(figure)
+    assert figure.subplotpars.bottom == bottom and not figure.legends
