@@ -28,10 +28,13 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 from hopper.errors import HopperError, InvalidInput, NoMassFlowLimit, NoRadialField, SolverFailure
+from hopper.results import ANSWERED, FAILED, NOT_APPLICABLE, SKIPPED, Outcome, outcome_of, status_of
 from hopper.scene import DesignScene, dem_scene_dict
+from hopper.steps import (AssumedPattern, Dem, Discharge, FlowPattern, FunnelFlow, Outlet, PeakWallStress, Regime,
+                          Unanswered, WallAngle, WallLoads)
 
 AM_GAP = {30.0: 1.2, 40.0: 0.35, 50.0: 0.15, 60.0: 0.07}
 """The largest gap (deg) between the radial-field limit and Arnold–McLean for φ_w = 0–0.9 φ (measured, docs/reference.md §3.6)."""
@@ -45,54 +48,68 @@ def am_gap(phi: float) -> float | None:
 
 
 @dataclass
-class Step:
-    """One answered question: its results, the model that produced them and the time it took (s); `detail` is the
-    model's own result the numbers were read from where a chart draws it (the wall loads' hopper.stress.walls.WallLoads
-    profile), not part of to_dict."""
-
-    name: str
-    model: str
-    seconds: float
-    result: dict = field(default_factory=dict)
-    detail: object = None
-
-    def to_dict(self) -> dict:
-        return {"model": self.model, "seconds": self.seconds, **self.result}
-
-
-@dataclass
 class Design:
-    """Everything `hopper design` answered for one scene."""
+    """Everything `hopper design` asked of one scene: each step's typed result (hopper.steps) by name, in the order
+    run, those not answered among them with their status and reason."""
 
     scene: DesignScene
     steps: dict = field(default_factory=dict)
-    skipped: dict = field(default_factory=dict)
+
+    @property
+    def ran(self) -> dict:
+        """The steps that ran to their typed result, whatever its status (an undetermined flow pattern fails)."""
+        return {n: s for n, s in self.steps.items() if not isinstance(s, Unanswered)}
+
+    @property
+    def skipped(self) -> dict:
+        """{name: reason} of the steps that did not run to a result: skipped, or stopped by an exception."""
+        return {n: s.outcome.reason for n, s in self.steps.items() if isinstance(s, Unanswered)}
 
     def to_dict(self) -> dict:
+        answered = self.ran
         return {"model": "hopper design", "scene": self.scene.to_dict(),
                 **{name: step.to_dict() for name, step in self.steps.items()},
-                "skipped": dict(self.skipped),
-                "steps": [{"name": n, "model": s.model, "seconds": s.seconds} for n, s in self.steps.items()],
-                "total_time": sum(s.seconds for s in self.steps.values())}
+                "skipped": self.skipped,
+                "steps": [{"name": n, "model": s.model, "seconds": s.seconds, "status": s.status}
+                          for n, s in answered.items()],
+                "total_time": sum(s.seconds for s in answered.values())}
 
 
-def _timed(name: str, run) -> Step:
-    """The Step of run(), which returns (model, result) or (model, result, detail)."""
+#: the model of each step, named where the step did not get far enough to name its own (skipped or failed)
+STEP_MODELS = {
+    "flow_pattern": "flow pattern (Arnold–McLean, the radial stress field or Jenike's plane-flow chart)",
+    "discharge": "discharge models (hopper.flow.recommend)",
+    "wall_loads": "radial stress field, slice method and Janssen (hopper.stress.walls)",
+    "outlet": "Jenike outlet design (hopper.outlet.design)",
+    "funnel_flow": "kinematic model (hopper.flow.kinematic)",
+    "regime": "dimensional analysis at the outlet (Brennen 2005, §13.3, §13.6)",
+    "dem": "DEM (hopper.dem; DEM values, not measurements)",
+}
+
+
+def _timed(name: str, run):
+    """The typed result of run() with the time it took (s) in its outcome; a HopperError it raises becomes an
+    Unanswered step with the status of its type (hopper.results.status_of) and its message."""
     start = time.perf_counter()
-    model, result, *detail = run()
-    return Step(name, model, time.perf_counter() - start, result, *detail)
+    try:
+        result = run()
+    except HopperError as exc:
+        result = Unanswered(outcome_of(STEP_MODELS[name], exc))
+    return replace(result, outcome=result.outcome.timed(time.perf_counter() - start))
 
 
 RADIAL_MODEL = "radial stress field existence limit (Jenike)"
 
 
-def _verdict(pattern: str, limit: float | None, half_angle: float, margin_error: float | None,
-             reasons: list[str], uncertain: bool = False) -> dict:
+def _verdict(model: str, pattern: str, limit: float | None, half_angle: float, margin_error: float | None,
+             reasons: list[str], uncertain: bool = False, status: str = ANSWERED) -> FlowPattern:
     """The flow-pattern result: the pattern, the mass-flow limit (deg) and the margin to it, whether the evidence
-    leaves the pattern uncertain, and why."""
-    return {"flow_pattern": pattern, "flow_pattern_uncertain": uncertain, "mass_flow_limit": limit,
-            "margin": None if limit is None else limit - half_angle,
-            "margin_error": None if limit is None else margin_error, "reason": "; ".join(reasons) or None}
+    leaves the pattern uncertain, and why; `status` not answered (an undetermined pattern) takes the reasons as its
+    reason."""
+    reason = "; ".join(reasons) or None
+    return FlowPattern(Outcome(model, status, None if status == ANSWERED else reason,
+                               None if limit is None else margin_error),
+                       pattern, uncertain, limit, None if limit is None else limit - half_angle, reason)
 
 
 #: below this φ (deg) the existence limit is ill-conditioned and the criteria's spread is the margin's error
@@ -100,25 +117,25 @@ def _verdict(pattern: str, limit: float | None, half_angle: float, margin_error:
 ILL_CONDITIONED_BELOW_PHI = 28.0
 
 
-def _with_criteria(result: dict, phi: float, phi_w: float, half_angle: float) -> dict:
+def _with_criteria(result: FlowPattern, phi: float, phi_w: float, half_angle: float) -> FlowPattern:
     """The verdict with every mass-flow criterion of hopper.stress.criteria beside it and their spread; uncertain if
     the half-angle lies inside the spread, and below φ = 28° the spread as the margin's error."""
     from hopper.stress.criteria import mass_flow_criteria
 
     criteria = mass_flow_criteria(phi, phi_w)
     spread = criteria.spread
-    out = {**result, **criteria.to_dict()}
-    if spread is not None and phi < ILL_CONDITIONED_BELOW_PHI and result["mass_flow_limit"] is not None:
-        out["margin_error"] = spread[1] - spread[0]
+    outcome, uncertain, reason = result.outcome, result.uncertain, result.reason
+    if spread is not None and phi < ILL_CONDITIONED_BELOW_PHI and result.mass_flow_limit is not None:
+        outcome = replace(outcome, error=spread[1] - spread[0])
     if criteria.inside_spread(half_angle):
-        out["flow_pattern_uncertain"] = True
-        out["reason"] = "; ".join(filter(None, [
+        uncertain = True
+        reason = "; ".join(filter(None, [
             f"uncertain: the half-angle {half_angle:g}° lies inside the spread of the mass-flow criteria, "
-            f"{spread[0]:.2f}°–{spread[1]:.2f}° ({criteria.summary()}; docs/reference.md §3.6)", result["reason"]]))
-    return out
+            f"{spread[0]:.2f}°–{spread[1]:.2f}° ({criteria.summary()}; docs/reference.md §3.6)", reason]))
+    return replace(result, outcome=outcome, uncertain=uncertain, reason=reason, criteria=criteria)
 
 
-def _wedge_pattern(phi: float, phi_w: float, half_angle: float) -> tuple[str, dict]:
+def _wedge_pattern(phi: float, phi_w: float, half_angle: float) -> FlowPattern:
     """A wedge's flow pattern from Jenike's plane-flow boundary line (hopper.stress.jenike_chart), with the chart's
     reading and interpolation error as the margin's error; uncertain within that error of the line; undetermined,
     saying why, outside the charts."""
@@ -128,9 +145,9 @@ def _wedge_pattern(phi: float, phi_w: float, half_angle: float) -> tuple[str, di
     try:
         chart = chart_limit(phi, phi_w, "wedge")
     except OutsideChart as exc:
-        return "none", _verdict("undetermined", None, half_angle, None, [
+        return _verdict("none", "undetermined", None, half_angle, None, [
             "the wedge radial field gives no plane-flow mass-flow limit (docs/reference.md §3.3) and Jenike's "
-            f"plane-flow chart does not cover this material: {exc}"])
+            f"plane-flow chart does not cover this material: {exc}"], status=NOT_APPLICABLE)
     limit, error = chart.critical_half_angle, chart.error
     pattern = "mass" if half_angle <= limit else "funnel"
     uncertain = abs(limit - half_angle) <= error
@@ -138,27 +155,28 @@ def _wedge_pattern(phi: float, phi_w: float, half_angle: float) -> tuple[str, di
     if uncertain:
         reasons.insert(0, f"uncertain: the half-angle {half_angle:g}° lies within the chart's error (±{error:.2f}°) "
                           "of Jenike's plane-flow boundary")
-    return "Jenike's plane-flow boundary chart, pixel-read (hopper.stress.jenike_chart)", _verdict(
-        pattern, limit, half_angle, error, reasons, uncertain)
+    return _verdict("Jenike's plane-flow boundary chart, pixel-read (hopper.stress.jenike_chart)", pattern, limit,
+                    half_angle, error, reasons, uncertain)
 
 
-def _stagnant_wall(phi: float, phi_w: float, half_angle: float) -> tuple[str, str] | None:
+def _stagnant_wall(phi: float, phi_w: float, half_angle: float) -> tuple[str, str, str] | None:
     """Where the radial field exists at this cone's half-angle: None if its velocity stays positive up to the wall,
-    else ("funnel", why): f(θ) vanishes inside the hopper, the material next to the wall is stagnant and `mcjs`
-    does not apply (docs/reference.md §2.5, §9.4), which is funnel flow whatever the existence criterion says;
-    ("undetermined", why) when the field at this half-angle does not converge. The field is the discharge step's
-    (hopper.flow.discharge.radial_field_checked, cached), so `mcjs` does not solve it again."""
+    else ("funnel", why, "answered"): f(θ) vanishes inside the hopper, the material next to the wall is stagnant and
+    `mcjs` does not apply (docs/reference.md §2.5, §9.4), which is funnel flow whatever the existence criterion says;
+    ("undetermined", why, status) when the field at this half-angle does not exist or does not converge, the status
+    of the exception's type. The field is the discharge step's (hopper.flow.discharge.radial_field_checked, cached),
+    so `mcjs` does not solve it again."""
     from hopper.flow.discharge import radial_field_checked
 
     try:
         zero = radial_field_checked(phi, phi_w, half_angle, "cone").velocity_zero_angle
     except (NoRadialField, SolverFailure) as exc:
-        return "undetermined", f"the radial field at this half-angle could not be solved: {exc}"
+        return "undetermined", f"the radial field at this half-angle could not be solved: {exc}", status_of(exc)
     if zero is None:
         return None
     return "funnel", (f"the field's velocity vanishes at θ = {zero:.2f}° inside this hopper (half-angle "
                       f"{half_angle:g}°): the material next to the wall is stagnant and mcjs does not apply "
-                      "(docs/reference.md §2.5), so it is funnel flow although the radial field exists there")
+                      "(docs/reference.md §2.5), so it is funnel flow although the radial field exists there"), ANSWERED
 
 
 def _arnold_mclean(phi: float, phi_w: float) -> tuple[float | None, str | None]:
@@ -171,30 +189,29 @@ def _arnold_mclean(phi: float, phi_w: float) -> tuple[float | None, str | None]:
         return None, str(exc)
 
 
-def flow_pattern(scene: DesignScene) -> tuple[str, dict]:
+def flow_pattern(scene: DesignScene) -> FlowPattern:
     """Mass or funnel flow, with the margin to the mass-flow limit (deg), the model that decided it and the φ_w it
     took (a table's at its lowest stress: the outlet, where the stresses are small, governs the mass-flow limit;
     Material.wall_angle)."""
     m = scene.material
-    model, result = _flow_pattern(scene)
     source = ("given (material.phi_w)" if m.phi_w is not None else
               f"material.wall_friction at its lowest stress, {m.wall_friction.points[0][0]:g} kPa (the outlet governs "
               "the mass-flow limit)")
-    return model, {**result, "phi_w": m.wall_angle, "phi_w_source": source}
+    return replace(_flow_pattern(scene), wall=WallAngle(m.wall_angle, source))
 
 
-def _flow_pattern(scene: DesignScene) -> tuple[str, dict]:
+def _flow_pattern(scene: DesignScene) -> FlowPattern:
     """Mass or funnel flow, with the margin to the mass-flow limit (deg) and the model that decided it.
 
     Decided by exception type and result, never by message text: no radial field at any half-angle (NoRadialField)
-    is funnel flow; a solver that fails (SolverFailure) leaves it undetermined with the reason; a field whose
-    velocity vanishes inside the hopper is funnel flow (`_stagnant_wall`), as a flat bottom is."""
+    is funnel flow; a solver that fails (SolverFailure) leaves it undetermined with the reason and status "failed";
+    a field whose velocity vanishes inside the hopper is funnel flow (`_stagnant_wall`), as a flat bottom is."""
     from hopper.stress.limits import existence_limit
 
     m, h = scene.material, scene.hopper
     if h.flat_bottom:
-        return "flat bottom", _verdict("funnel", None, h.half_angle, None,
-                                       ["a flat bottom (half-angle 90°) holds a stagnant zone beside the outlet"])
+        return _verdict("flat bottom", "funnel", None, h.half_angle, None,
+                        ["a flat bottom (half-angle 90°) holds a stagnant zone beside the outlet"])
     if h.geometry == "wedge":
         return _wedge_pattern(m.phi, m.wall_angle, h.half_angle)
     gap = am_gap(m.phi)
@@ -202,19 +219,19 @@ def _flow_pattern(scene: DesignScene) -> tuple[str, dict]:
     if gap is not None and am is not None and (h.half_angle <= am or h.half_angle > am + gap):
         model = f"Arnold–McLean closed form (the radial-field limit lies within [θ_AM, θ_AM + {gap:g}°] for φ ≥ 30°)"
         if h.half_angle > am + gap:
-            return model, _verdict("funnel", am, h.half_angle, gap, ["beyond the mass-flow limit"])
+            return _verdict(model, "funnel", am, h.half_angle, gap, ["beyond the mass-flow limit"])
         stagnant = _stagnant_wall(m.phi, m.wall_angle, h.half_angle)
         if stagnant is not None:
-            return model, _verdict(stagnant[0], am, h.half_angle, gap, [stagnant[1]])
-        return model, _verdict("mass", am, h.half_angle, gap,
-                               [f"mass flow by a margin of at least this (the limit is at most {gap:g}° higher)"])
+            return _verdict(model, stagnant[0], am, h.half_angle, gap, [stagnant[1]], status=stagnant[2])
+        return _verdict(model, "mass", am, h.half_angle, gap,
+                        [f"mass flow by a margin of at least this (the limit is at most {gap:g}° higher)"])
     notes = [] if am_reason is None or m.phi < 30.0 else [am_reason]
     try:
         limit = existence_limit(m.phi, m.wall_angle, "cone")
     except NoRadialField as exc:
-        return RADIAL_MODEL, _verdict("funnel", None, h.half_angle, None, [str(exc), *notes])
+        return _verdict(RADIAL_MODEL, "funnel", None, h.half_angle, None, [str(exc), *notes])
     except SolverFailure as exc:
-        return RADIAL_MODEL, _verdict("undetermined", None, h.half_angle, None, [str(exc)])
+        return _verdict(RADIAL_MODEL, "undetermined", None, h.half_angle, None, [str(exc)], status=FAILED)
     margin_error = (0.001 if m.phi >= 28.0 else 0.1) if m.phi >= 25.0 else None
     if m.phi < 25.0:
         notes.append("below φ = 25° the existence limit is indicative only (docs/reference.md §3.1): its error is the "
@@ -223,57 +240,55 @@ def _flow_pattern(scene: DesignScene) -> tuple[str, dict]:
         notes.append(f"the conical radial field exists up to 89.9° (φ = {m.phi:g}°, φ_w = {m.wall_angle:g}°): "
                      "no existence limit below a flat bottom")
     if limit is not None and h.half_angle > limit:
-        return RADIAL_MODEL, _with_criteria(_verdict("funnel", limit, h.half_angle, margin_error, notes),
-                                            m.phi, m.wall_angle, h.half_angle)
+        return _with_criteria(_verdict(RADIAL_MODEL, "funnel", limit, h.half_angle, margin_error, notes),
+                              m.phi, m.wall_angle, h.half_angle)
     stagnant = _stagnant_wall(m.phi, m.wall_angle, h.half_angle)
-    pattern = "mass" if stagnant is None else stagnant[0]
-    return RADIAL_MODEL, _with_criteria(_verdict(pattern, limit, h.half_angle, margin_error,
-                                                 notes if stagnant is None else [stagnant[1], *notes]),
-                                        m.phi, m.wall_angle, h.half_angle)
+    pattern, status = ("mass", ANSWERED) if stagnant is None else (stagnant[0], stagnant[2])
+    return _with_criteria(_verdict(RADIAL_MODEL, pattern, limit, h.half_angle, margin_error,
+                                   notes if stagnant is None else [stagnant[1], *notes], status=status),
+                          m.phi, m.wall_angle, h.half_angle)
 
 
-def discharge(scene: DesignScene, pattern: str, uncertain: bool = False) -> tuple[str, dict]:
+def discharge(scene: DesignScene, pattern: str, uncertain: bool = False) -> Discharge:
     """Every discharge model of the flow pattern (hopper.flow.recommend.models_for), the spread of their rates, and
     the recommended one with its error band from the measured errors (hopper.flow.recommend, docs/reference.md
-    §4.9); the size term D − k d where the particle diameter is known."""
+    §4.9); the size term D − k d where the particle diameter is known. Not applicable, saying why, where no model
+    gives a rate."""
     from hopper.flow.recommend import models_for, recommended_discharge
 
     m, h, f = scene.material, scene.hopper, scene.fluid
     half = min(h.half_angle, 89.99) if h.flat_bottom else h.half_angle
-    models = models_for(pattern)
+    model = ", ".join(models_for(pattern))
     if m.particle_density is not None and m.particle_density <= f.density:
-        return ", ".join(models), {
-            "results": [], "spread": None, "recommended": None,
-            "reason": f"the particles (ρ_s = {m.particle_density:g} kg/m³) are not denser than the fluid (ρ_f = "
-                      f"{f.density:g} kg/m³): buoyancy stops them discharging under gravity, no model gives a rate"}
+        why = (f"the particles (ρ_s = {m.particle_density:g} kg/m³) are not denser than the fluid (ρ_f = "
+               f"{f.density:g} kg/m³): buoyancy stops them discharging under gravity, no model gives a rate")
+        return Discharge(Outcome(model, NOT_APPLICABLE, why), (), None, None, why)
     found, recommendation = recommended_discharge(pattern, uncertain, checked=True, geometry=h.geometry, phi=m.phi,
                                                   phi_w=m.wall_angle, half_angle=half, outlet=h.outlet,
                                                   density=m.bulk_density, particle_diameter=m.particle_diameter,
                                                   annulus_k=m.annulus_k)
-    results = [r.to_dict() for r in found]
-    rates = [r["mass_flow_rate"] for r in results if r["applies"]]
+    rates = [r.mass_flow_rate_kg_s for r in found if r.applies]
     spread = max(rates) / min(rates) if len(rates) > 1 else None
-    reasons = {r["reason"] for r in results}
-    return ", ".join(models), {"recommended": recommendation.to_dict(), "results": results, "spread": spread,
-                               "reason": None if rates else
-                               reasons.pop() if len(reasons) == 1 else "no model applies to this hopper"}
+    reasons = {r.reason for r in found}
+    why = None if rates else reasons.pop() if len(reasons) == 1 else "no model applies to this hopper"
+    outcome = (Outcome(model, error=recommendation.relative_error) if rates else
+               Outcome(model, NOT_APPLICABLE, why))
+    return Discharge(outcome, tuple(found), recommendation, spread, why)
 
 
-def wall_angle_used(scene: DesignScene, stress_of, what: str) -> tuple[float, dict]:
-    """φ_w for a load (deg) and its echo (phi_w, phi_w_source, and phi_w_stress from a table): the given φ_w, or the
+def wall_angle_used(scene: DesignScene, stress_of, what: str) -> WallAngle:
+    """φ_w for a load (deg), where it came from and the stress it was read at from a table: the given φ_w, or the
     table's at the stress `what` the load acts at (WallFriction.at_load; stress_of(φ_w) in kPa)."""
     phi_w, stress = scene.material.wall_friction.at_load(stress_of)
     if stress is None:
-        return phi_w, {"phi_w": phi_w, "phi_w_source": "given (material.phi_w)"}
-    return phi_w, {"phi_w": phi_w, "phi_w_stress": stress,
-                   "phi_w_source": f"material.wall_friction at the stress it acts at: {what}, {stress:.4g} kPa"}
+        return WallAngle(phi_w, "given (material.phi_w)")
+    return WallAngle(phi_w, f"material.wall_friction at the stress it acts at: {what}, {stress:.4g} kPa", stress)
 
 
-def wall_loads(scene: DesignScene, pattern: str) -> tuple[str, dict, object]:
+def wall_loads(scene: DesignScene, pattern: str) -> WallLoads:
     """The peak wall normal stress and where it acts, and the switch stress; φ_w from a table at the peak stress.
-    Heights are above the hopper's (virtual) apex, for a flat bottom above the bin floor. The third item is the
-    profile along the wall (hopper.stress.walls.WallLoads, 101 rows) where the hopper's loads were solved, None for
-    Janssen's bin alone."""
+    Heights are above the hopper's (virtual) apex, for a flat bottom above the bin floor. The profile along the wall
+    (hopper.stress.walls.WallLoads, 101 rows) where the hopper's loads were solved, None for Janssen's bin alone."""
     import numpy as np
 
     m, h = scene.material, scene.hopper
@@ -286,13 +301,12 @@ def wall_loads(scene: DesignScene, pattern: str) -> tuple[str, dict, object]:
             return float(JanssenBin(section, h.bin_width, m.bulk_density, jaky_lateral_ratio(m.phi),
                                     math.tan(math.radians(phi_w)), JAKY_SOURCE).wall_normal_pa(h.bin_height)) / 1e3
 
-        phi_w, echo = wall_angle_used(scene, peak, "Janssen's wall normal stress at the bottom of the bin")
+        wall = wall_angle_used(scene, peak, "Janssen's wall normal stress at the bottom of the bin")
         bottom = 0.0 if h.flat_bottom else 0.5 * h.bin_width / math.tan(math.radians(h.half_angle))
-        return "Janssen (bin wall, at its bottom)", {
-            "peak_wall_normal_stress": peak(phi_w), "peak_height": bottom,
-            "peak_height_datum": "the bin floor" if h.flat_bottom else "the hopper's virtual apex",
-            "peak_region": "bin", "switch_stress": None, **echo,
-            "reason": "funnel flow: the hopper wall's passive stresses do not develop; Janssen's bin pressure"}, None
+        return WallLoads(Outcome("Janssen (bin wall, at its bottom)"),
+                         PeakWallStress(peak(wall.phi_w), bottom,
+                                        "the bin floor" if h.flat_bottom else "the hopper's virtual apex", "bin"),
+                         wall, "funnel flow: the hopper wall's passive stresses do not develop; Janssen's bin pressure")
     from hopper.stress.walls import wall_loads_checked
 
     def loads(phi_w: float):
@@ -303,19 +317,16 @@ def wall_loads(scene: DesignScene, pattern: str) -> tuple[str, dict, object]:
         profiles = {"radial field": result.wall_normal_kpa, "slice method": result.slice_wall_normal_kpa}
         return max(profiles.items(), key=lambda item: float(np.max(item[1])))
 
-    phi_w, echo = wall_angle_used(scene, lambda w: float(np.max(peak_of(loads(w))[1])),
-                                  "the peak wall normal stress")
-    result = loads(phi_w)
+    wall = wall_angle_used(scene, lambda w: float(np.max(peak_of(loads(w))[1])), "the peak wall normal stress")
+    result = loads(wall.phi_w)
     name, values = peak_of(result)
     i = int(np.argmax(values))
-    return "radial stress field, slice method and Janssen (hopper.stress.walls)", {
-        "peak_wall_normal_stress": float(values[i]), "peak_height": float(result.heights_m[i]),
-        "peak_height_datum": "the hopper's virtual apex", "peak_region": result.region[i], "peak_model": name,
-        "switch_stress": result.switch_stress_kpa, "switch_stress_radial": result.switch_stress_radial_kpa,
-        "transition_height": result.transition_height_m, **echo, "reason": None}, result
+    return WallLoads(Outcome(STEP_MODELS["wall_loads"]),
+                     PeakWallStress(float(values[i]), float(result.heights_m[i]), "the hopper's virtual apex",
+                                    result.region[i], name), wall, None, result)
 
 
-def outlet(scene: DesignScene, pattern: str) -> tuple[str, dict]:
+def outlet(scene: DesignScene, pattern: str) -> Outlet:
     """Jenike's outlet design for the flow pattern found."""
     from hopper.outlet.design import outlet_design_checked
 
@@ -328,37 +339,29 @@ def outlet(scene: DesignScene, pattern: str) -> tuple[str, dict]:
         bin_ = {"bin_width": h.bin_width, "bin_height": h.bin_height}
     design = outlet_design_checked(m.phi, m.wall_friction, min(h.half_angle, 89.99), h.geometry, m.flow_function,
                                    m.bulk_density, "funnel" if funnel else "mass", **bin_)
-    return design.to_dict()["method"], {k: v for k, v in design.to_dict().items()
-                                        if k not in ("model", "geometry", "phi", "half_angle", "density")}
+    return Outlet(Outcome(design.method), design)
 
 
-def funnel_flow(scene: DesignScene, pattern: str) -> tuple[str, dict]:
-    """The kinematic model's velocity field in a flat-bottomed bin, at the discharge rate found."""
+def funnel_flow(scene: DesignScene) -> FunnelFlow:
+    """The kinematic model's velocity field in a flat-bottomed bin."""
     from hopper.flow.kinematic import solve_kinematic
 
     m, h = scene.material, scene.hopper
-    height = h.bin_height
-    flow = solve_kinematic(h.geometry, h.bin_width, h.outlet, height, m.b_coefficient, cells=100, steps=100)
-    return flow.model, {"wall_contact_height": flow.wall_contact_height_m,
-                        "wall_contact_reason": flow.wall_contact_reason,
-                        "reference_error_top": flow.diagnostics.reference_error_top, "reason": None}
+    flow = solve_kinematic(h.geometry, h.bin_width, h.outlet, h.bin_height, m.b_coefficient, cells=100, steps=100)
+    return FunnelFlow(Outcome(flow.model), flow)
 
 
-def regime(scene: DesignScene, velocity: float | None) -> tuple[str, dict]:
-    """The regime checks at the outlet (hopper.regime)."""
+def regime(scene: DesignScene, velocity: float | None) -> Regime:
+    """The regime checks at the outlet (hopper.regime); not applicable without an outlet velocity."""
     from hopper import regime as checks_module
 
     m, h = scene.material, scene.hopper
+    model = STEP_MODELS["regime"]
     if velocity is None:
-        why = "no discharge model gave an outlet velocity"
-        return "none", {"shear_rate": None, "shear_rate_reason": why, "checks": [], "reason": why}
+        return Regime(Outcome("none", NOT_APPLICABLE, "no discharge model gave an outlet velocity"), None, None)
     rate, found = checks_module.checks(velocity, h.outlet, m.particle_diameter, m.particle_density, m.bulk_density,
                                        scene.fluid.viscosity, scene.contact, 3 if h.geometry == "cone" else 2)
-    failed = [c.name for c in found if c.verdict == "fails"]
-    return "dimensional analysis at the outlet (Brennen 2005, §13.3, §13.6)", {
-        "shear_rate": rate, "outlet_velocity": velocity, "checks": [c.to_dict() for c in found],
-        "trusted": not failed, "reason": "" if not failed else
-        "failed: " + ", ".join(failed) + " — the quasi-static prediction does not account for this"}
+    return Regime(Outcome(model), velocity, rate, tuple(found))
 
 
 def _pattern_source(pattern: str, asked: bool) -> str:
@@ -368,46 +371,52 @@ def _pattern_source(pattern: str, asked: bool) -> str:
     return origin + ("; undetermined, so the mass-flow models answer" if pattern == "undetermined" else "")
 
 
+def _outlet_velocity(scene: DesignScene, step) -> float | None:
+    """The outlet velocity (m/s) of the discharge step's chosen rate (Discharge.chosen), None without one."""
+    chosen = step.chosen if isinstance(step, Discharge) else None
+    if chosen is None:
+        return None
+    h = scene.hopper
+    return chosen.volumetric_flow_rate_m3_s / (math.pi * h.outlet**2 / 4 if h.geometry == "cone" else h.outlet)
+
+
 def run_design(scene: DesignScene, progress=None) -> Design:
-    """Answer what the scene asks (module docstring); progress(name) is called before each step."""
+    """Answer what the scene asks (module docstring); progress(name) is called before each step. A step stopped by
+    a HopperError is kept with its status and reason (hopper.results) and the design goes on; a flow pattern not
+    found is "undetermined", never an assumed mass flow."""
     say = progress or (lambda name: None)
     design = Design(scene)
     a = scene.analysis
-    pattern, echo, uncertain = "mass", {}, False
+    pattern, assumed, uncertain = "mass", None, False
     if a["flow_pattern"] or a["discharge"] or a["wall_loads"] or a["outlet"]:  # the steps that depend on it
         say("flow pattern")
         step = _timed("flow_pattern", lambda: flow_pattern(scene))
         if a["flow_pattern"]:
             design.steps["flow_pattern"] = step
-        pattern, uncertain = step.result["flow_pattern"], step.result["flow_pattern_uncertain"]
-        echo = {"flow_pattern": pattern, "flow_pattern_source": _pattern_source(pattern, a["flow_pattern"])}
+        pattern, uncertain = (step.flow_pattern, step.uncertain) if isinstance(step, FlowPattern) else \
+            ("undetermined", False)
+        assumed = AssumedPattern(pattern, _pattern_source(pattern, a["flow_pattern"]))
+
+    def assuming(result):
+        return replace(result, assumed=assumed) if hasattr(result, "assumed") else result
+
     velocity = None
     if a["discharge"]:
         say("discharge")
-        step = design.steps["discharge"] = _timed("discharge", lambda: discharge(scene, pattern, uncertain))
-        step.result.update(echo)
-        chosen = (step.result["recommended"] or {}).get("model")
-        first = next((r for r in step.result["results"] if r["applies"] and r["model"] == chosen),
-                     next((r for r in step.result["results"] if r["applies"]), None))
-        if first is not None:
-            area = math.pi * scene.hopper.outlet**2 / 4 if scene.hopper.geometry == "cone" else scene.hopper.outlet
-            velocity = first["volumetric_flow_rate"] / area
+        step = design.steps["discharge"] = assuming(_timed("discharge", lambda: discharge(scene, pattern, uncertain)))
+        velocity = _outlet_velocity(scene, step)
     for name, wanted, run in (("wall_loads", a["wall_loads"], lambda: wall_loads(scene, pattern)),
                               ("outlet", a["outlet"], lambda: outlet(scene, pattern))):
         if wanted:
             say(name.replace("_", " "))
-            try:
-                design.steps[name] = _timed(name, run)
-                design.steps[name].result.update({k: v for k, v in echo.items()  # the outlet's own flow_pattern
-                                                  if k not in design.steps[name].result})  # is the design it made
-            except HopperError as exc:
-                design.skipped[name] = str(exc)
+            design.steps[name] = assuming(_timed(name, run))
     if a["funnel_flow"]:
         if scene.hopper.flat_bottom:
             say("funnel-flow field")
-            design.steps["funnel_flow"] = _timed("funnel_flow", lambda: funnel_flow(scene, pattern))
+            design.steps["funnel_flow"] = _timed("funnel_flow", lambda: funnel_flow(scene))
         else:
-            design.skipped["funnel_flow"] = "the kinematic model is for flat-bottomed bins (half-angle 90°)"
+            design.steps["funnel_flow"] = Unanswered(Outcome(
+                STEP_MODELS["funnel_flow"], SKIPPED, "the kinematic model is for flat-bottomed bins (half-angle 90°)"))
     if a["regime"]:
         say("regime")
         design.steps["regime"] = _timed("regime", lambda: regime(scene, velocity))
@@ -417,15 +426,15 @@ def run_design(scene: DesignScene, progress=None) -> Design:
     return design
 
 
-def dem(scene: DesignScene) -> tuple[str, dict]:
-    """The DEM run of the scene (hopper.dem): its rate, flow pattern and status."""
+def dem(scene: DesignScene) -> Dem:
+    """The DEM run of the scene (hopper.dem): its rate, flow pattern and status; a run that measured no rate failed,
+    with the DEM's reason."""
     from hopper.dem.scene import scene_from_dict
     from hopper.dem.simulate import Simulation
 
-    result = Simulation(scene_from_dict(dem_scene_dict(scene))).run().to_dict()
-    keep = ("mass_flow_rate", "mass_flow_rate_error", "flow_pattern", "flow_pattern_metric", "status", "reason",
-            "particles", "wall_time")
-    return "DEM (hopper.dem; DEM values, not measurements)", {k: result.get(k) for k in keep}
+    run = Simulation(scene_from_dict(dem_scene_dict(scene))).run()
+    model = STEP_MODELS["dem"]
+    return Dem(Outcome(model) if run.measured else Outcome(model, FAILED, run.reason or run.status), run)
 
 
 def _ms(seconds: float) -> str:
@@ -436,88 +445,102 @@ FLOW_PATTERN_NOT_ASKED = "not asked (analysis.flow_pattern = false)"
 
 
 def summary_lines(design: Design) -> list[tuple[str, str]]:
-    """(section, text) lines of the design's text summary (`hopper design`, and the report's results): flow pattern and margin, discharge by every model with their spread,
-    peak wall stress and where, switch stress, outlet, regime checks, time per step."""
+    """(section, text) lines of the design's text summary (`hopper design`, and the report's results): flow pattern
+    and margin, discharge by every model with their spread, peak wall stress and where, switch stress, outlet, regime
+    checks, the steps not answered and why, time per step."""
     out = []
-    steps = design.steps
+    steps = {n: s for n, s in design.steps.items() if not isinstance(s, Unanswered)}
     if "flow_pattern" in steps:
-        r = steps["flow_pattern"].result
-        if r["mass_flow_limit"] is not None:
-            word = "inside" if r["margin"] >= 0 else "beyond"
-            despite = "although " if r["flow_pattern"] != "mass" and r["margin"] >= 0 else ""
-            text = (f"{r['flow_pattern']} flow: {despite}{abs(r['margin']):.2f}° {word} the mass-flow limit "
-                    f"{r['mass_flow_limit']:.2f}°" + (f" (±{r['margin_error']:.3g}°)" if r["margin_error"] is not None
-                                                      else "") + (f"; {r['reason']}" if r["reason"] else ""))
-        else:
-            text = f"{r['flow_pattern']} flow" + (f": {r['reason']}" if r["reason"] else "")
-        out.append(("flow pattern", f"{text} [{steps['flow_pattern'].model}]"))
+        out.append(("flow pattern", f"{_pattern_text(steps['flow_pattern'])} [{steps['flow_pattern'].model}]"))
     elif not design.scene.analysis["flow_pattern"]:
         out.append(("flow pattern", FLOW_PATTERN_NOT_ASKED))
     if "discharge" in steps:
-        r = steps["discharge"].result
-        cone = design.scene.hopper.geometry == "cone"
-        unit, symbol = ("kg/s", "V/√(g d_o)") if cone else ("kg/(s·m)", "V/√(g B)")
-        parts = [f"{x['model']} {x['mass_flow_rate']:.4g} {unit} ({symbol} = {x['dimensionless_discharge']:.3f})"
-                 if x["applies"] else f"{x['model']}: does not apply" for x in r["results"]]
-        spread = f"; spread ×{r['spread']:.2f} (largest over smallest)" if r["spread"] is not None else ""
-        rec = r.get("recommended")
-        if rec and rec["model"] is not None:
-            lo, hi = rec["mass_flow_rate_band"]
-            out.append(("discharge", f"recommended {rec['model']} {rec['mass_flow_rate']:.4g} {unit}, band "
-                                     f"{lo:.4g}–{hi:.4g} {unit} (± {100 * rec['relative_error']:.1f} %): {rec['reason']}"))
-        out.append(("discharge", f"no rate: {r['reason']}" if r["reason"] else "; ".join(parts) + spread))
-        out += [("discharge", f"caveat: {c}") for c in dict.fromkeys(c for x in r["results"] for c in x["caveats"])]
+        out += [("discharge", text) for text in _discharge_lines(steps["discharge"], design.scene.hopper.geometry)]
     if "wall_loads" in steps:
-        r = steps["wall_loads"].result
-        text = (f"peak wall normal stress {r['peak_wall_normal_stress']:.4g} kPa at {r['peak_height']:.3g} m above "
-                f"{r['peak_height_datum']} ({r['peak_region']}" + (f", {r['peak_model']})" if r.get("peak_model")
-                                                                    else ")")
-                + ("" if "phi_w_stress" not in r else f" with φ_w = {r['phi_w']:.4g}° ({r['phi_w_source']})"))
-        if r["switch_stress"] is not None:
-            text += (f"; switch stress {r['switch_stress']:.4g} kPa at the transition "
-                     f"({r['switch_stress_radial']:.4g} kPa with the radial field's ratio)")
-        out.append(("wall loads", f"{text} [{steps['wall_loads'].model}]"))
+        out.append(("wall loads", f"{_wall_loads_text(steps['wall_loads'])} [{steps['wall_loads'].model}]"))
     if "outlet" in steps:
-        r = steps["outlet"].result
-        if r["min_outlet"] is not None:
-            text = (f"flow factor {r['flow_factor']:.4g}, critical stress {r['critical_stress']:.4g} kPa, minimum "
-                    f"outlet {r['min_outlet']:.4g} m: the outlet {design.scene.hopper.outlet:g} m "
-                    + ("does not arch" if design.scene.hopper.outlet >= r["min_outlet"] else "ARCHES"))
-        elif r["rathole_diameter"] is not None:
-            text = f"critical rathole diameter {r['rathole_diameter']:.4g} m (funnel flow)" + (
-                f"; wider than the bin's {r['bin_width']:g} m: any rathole that fits in the bin is stable (design it "
-                "for mass flow)" if r["rathole_diameter"] > r["bin_width"] else "")
-        else:
-            text = r["min_outlet_reason"] if r["flow_pattern"] == "mass" else r["rathole_diameter_reason"]
-        out.append(("outlet", text))
+        out.append(("outlet", _outlet_text(steps["outlet"].design, design.scene.hopper.outlet)))
     if "funnel_flow" in steps:
-        r = steps["funnel_flow"].result
-        contact = (r["wall_contact_reason"] if r["wall_contact_height"] is None
-                   else f"the flowing zone reaches the wall at {r['wall_contact_height']:.3g} m")
+        f = steps["funnel_flow"].flow
+        contact = (f.wall_contact_reason if f.wall_contact_height_m is None
+                   else f"the flowing zone reaches the wall at {f.wall_contact_height_m:.3g} m")
         out.append(("funnel-flow field", f"{contact} [{steps['funnel_flow'].model}]"))
     if "regime" in steps:
-        r = steps["regime"].result
-        if r["shear_rate"] is None:
-            out.append(("regime", r["reason"]))
-        else:
-            checks = ", ".join(f"{c['name'].replace('_', ' ')} "
-                               + ("" if c["value"] is None else f"{c['value']:.3g} ")
-                               + ("" if c.get("stokes_number") is None else
-                                  f"(= 9 × the Stokes number {c['stokes_number']:.3g}: one group) ") + c["verdict"]
-                               for c in r["checks"])
-            out.append(("regime", f"γ̇ ≈ {r['shear_rate']:.3g} 1/s at the outlet: {checks}"
-                                  + ("" if r["trusted"] else f"; {r['reason']}")))
-            for c in r["checks"]:
-                if c["verdict"] in ("fails", "caution"):
-                    out.append((f"  {c['name'].replace('_', ' ')}", c["consequence"]))
+        out += _regime_lines(steps["regime"])
     if "dem" in steps:
-        r = steps["dem"].result
+        r = steps["dem"].run
         unit = "kg/s" if design.scene.hopper.geometry == "cone" else "kg/(s·m)"
-        rate = ("no rate" if r["mass_flow_rate"] is None else
-                f"{r['mass_flow_rate']:.4g} ± {r['mass_flow_rate_error']:.2g} {unit}")
-        out.append(("DEM", f"{rate} (DEM, {r['particles']} particles), {r['flow_pattern']} flow, {r['status']}"))
+        rate = ("no rate" if r.mass_flow_rate is None else
+                f"{r.mass_flow_rate:.4g} ± {r.mass_flow_rate_error:.2g} {unit}")
+        out.append(("DEM", f"{rate} (DEM, {r.particles} particles), {r.flow_pattern} flow, {r.status}"))
     for name, reason in design.skipped.items():
         out.append((name.replace("_", " "), f"not answered: {reason}"))
     out.append(("time per step", ", ".join(f"{n.replace('_', ' ')} {_ms(s.seconds)}" for n, s in steps.items())
                 + f"; total {_ms(sum(s.seconds for s in steps.values()))}"))
     return out
+
+
+def _pattern_text(r: FlowPattern) -> str:
+    """The flow pattern and its margin to the mass-flow limit in words."""
+    if r.mass_flow_limit is None:
+        return f"{r.flow_pattern} flow" + (f": {r.reason}" if r.reason else "")
+    word = "inside" if r.margin >= 0 else "beyond"
+    despite = "although " if r.flow_pattern != "mass" and r.margin >= 0 else ""
+    return (f"{r.flow_pattern} flow: {despite}{abs(r.margin):.2f}° {word} the mass-flow limit "
+            f"{r.mass_flow_limit:.2f}°" + (f" (±{r.margin_error:.3g}°)" if r.margin_error is not None else "")
+            + (f"; {r.reason}" if r.reason else ""))
+
+
+def _discharge_lines(r: Discharge, geometry: str) -> list[str]:
+    """The recommended rate and its band, every model's rate and their spread (or why there is none), the caveats."""
+    unit, symbol = ("kg/s", "V/√(g d_o)") if geometry == "cone" else ("kg/(s·m)", "V/√(g B)")
+    parts = [f"{x.model} {x.mass_flow_rate_kg_s:.4g} {unit} ({symbol} = {x.dimensionless_discharge:.3f})"
+             if x.applies else f"{x.model}: does not apply" for x in r.results]
+    spread = f"; spread ×{r.spread:.2f} (largest over smallest)" if r.spread is not None else ""
+    rec, out = r.recommendation, []
+    if rec is not None and rec.model is not None:
+        lo, hi = rec.band
+        out.append(f"recommended {rec.model} {rec.mass_flow_rate:.4g} {unit}, band {lo:.4g}–{hi:.4g} {unit} "
+                   f"(± {100 * rec.relative_error:.1f} %): {rec.reason}")
+    out.append(f"no rate: {r.reason}" if r.reason else "; ".join(parts) + spread)
+    return out + [f"caveat: {c}" for c in dict.fromkeys(c for x in r.results for c in x.caveats)]
+
+
+def _wall_loads_text(r: WallLoads) -> str:
+    """The peak wall normal stress, where it acts and by which model, the φ_w a table gave, the switch stress."""
+    p, loads = r.peak, r.profile
+    text = (f"peak wall normal stress {p.stress:.4g} kPa at {p.height:.3g} m above {p.datum} ({p.region}"
+            + (f", {p.model})" if p.model else ")")
+            + ("" if r.wall.stress is None else f" with φ_w = {r.wall.phi_w:.4g}° ({r.wall.source})"))
+    if loads is not None and loads.switch_stress_kpa is not None:
+        text += (f"; switch stress {loads.switch_stress_kpa:.4g} kPa at the transition "
+                 f"({loads.switch_stress_radial_kpa:.4g} kPa with the radial field's ratio)")
+    return text
+
+
+def _outlet_text(d, outlet: float) -> str:
+    """The outlet design (hopper.outlet.design.OutletDesign) against the scene's outlet (m) in words."""
+    if d.min_outlet is not None:
+        return (f"flow factor {d.flow_factor:.4g}, critical stress {d.critical_point.strength:.4g} kPa, minimum "
+                f"outlet {d.min_outlet:.4g} m: the outlet {outlet:g} m "
+                + ("does not arch" if outlet >= d.min_outlet else "ARCHES"))
+    if d.rathole_diameter is not None:
+        width = d.rathole_bounds["bin_width"]
+        return f"critical rathole diameter {d.rathole_diameter:.4g} m (funnel flow)" + (
+            f"; wider than the bin's {width:g} m: any rathole that fits in the bin is stable (design it "
+            "for mass flow)" if d.rathole_diameter > width else "")
+    return d.min_outlet_reason if d.flow_pattern == "mass" else d.rathole_diameter_reason
+
+
+def _regime_lines(r: Regime) -> list[tuple[str, str]]:
+    """The shear rate and every check's value and verdict (or why there are none), and the consequence of each
+    check that fails or calls for caution."""
+    if r.shear_rate is None:
+        return [("regime", r.reason)]
+    checks = ", ".join(f"{c.name.replace('_', ' ')} " + ("" if c.value is None else f"{c.value:.3g} ")
+                       + ("" if c.extra.get("stokes_number") is None else
+                          f"(= 9 × the Stokes number {c.extra['stokes_number']:.3g}: one group) ") + c.verdict
+                       for c in r.checks)
+    out = [("regime", f"γ̇ ≈ {r.shear_rate:.3g} 1/s at the outlet: {checks}" + ("" if r.trusted else f"; {r.reason}"))]
+    return out + [(f"  {c.name.replace('_', ' ')}", c.consequence) for c in r.checks
+                  if c.verdict in ("fails", "caution")]

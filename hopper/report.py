@@ -89,7 +89,8 @@ def _figures(design) -> list[tuple[str, str, object]]:
                          label="this design")
         legend_below(fig)  # a legend inside covered the chart's FUNNEL FLOW label
         figures.append(("mass_flow", caption, fig))
-    loads = design.steps["wall_loads"].detail if "wall_loads" in design.steps else None
+    step = design.ran.get("wall_loads")
+    loads = None if step is None else step.profile
     if loads is not None:  # the profile the design's wall loads were read from (None: Janssen's bin alone)
         from hopper.charts.walls import wall_stress_figure
 
@@ -169,9 +170,8 @@ def _html(title: str, design, data: dict, figures) -> str:
     for key, value in _inputs(design):
         parts.append(f"<tr><th>{e(key)}</th><td>{e(value)}</td></tr>")
     parts.append("</table><h2>Assumptions and sources</h2><ul>")
-    for name in design.steps:
-        parts.append(f"<li><b>{e(name.replace('_', ' '))}</b> ({e(design.steps[name].model)}): "
-                     f"{e(ASSUMPTIONS.get(name, ''))}</li>")
+    for name, step in design.ran.items():
+        parts.append(f"<li><b>{e(name.replace('_', ' '))}</b> ({e(step.model)}): {e(ASSUMPTIONS.get(name, ''))}</li>")
     parts.append("</ul><p>The equations and their sources: docs/reference.md in the hopper repository.</p>")
     parts.append("<script>for (const img of document.querySelectorAll('img.chart')) {"
                  "const r = img.getBoundingClientRect();"
@@ -189,7 +189,7 @@ def _markdown(title: str, design, data: dict, figures, names) -> str:
     lines += ["## Inputs", "", "| key | value |", "|---|---|"]
     lines += [f"| {k} | {v.replace('|', '/')} |" for k, v in _inputs(design)]
     lines += ["", "## Assumptions and sources", ""]
-    lines += [f"* **{n.replace('_', ' ')}** ({design.steps[n].model}): {ASSUMPTIONS.get(n, '')}" for n in design.steps]
+    lines += [f"* **{n.replace('_', ' ')}** ({step.model}): {ASSUMPTIONS.get(n, '')}" for n, step in design.ran.items()]
     lines += ["", "The equations and their sources: docs/reference.md in the hopper repository."]
     return "\n".join(lines) + "\n"
 

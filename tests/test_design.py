@@ -65,13 +65,13 @@ def test_the_cheapest_model_answers_the_flow_pattern():
     scene = scene_from_dict({"material": {"phi": 40.0, "phi_w": 20.0, "bulk_density": 1500.0},
                              "hopper": {"geometry": "cone", "half_angle": 15.0, "outlet": 0.1}})
     r = run_design(scene).steps["flow_pattern"]
-    assert "Arnold–McLean" in r.model and r.result["flow_pattern"] == "mass"
-    assert r.result["mass_flow_limit"] <= critical_half_angle(40.0, 20.0) <= r.result["mass_flow_limit"] + 0.35
+    assert "Arnold–McLean" in r.model and r.flow_pattern == "mass"
+    assert r.mass_flow_limit <= critical_half_angle(40.0, 20.0) <= r.mass_flow_limit + 0.35
     near = scene_from_dict({"material": {"phi": 40.0, "phi_w": 20.0, "bulk_density": 1500.0},
                             "hopper": {"geometry": "cone", "half_angle": 27.1, "outlet": 0.1}})
     r = run_design(near).steps["flow_pattern"]
-    assert "radial stress field" in r.model and r.result["flow_pattern"] == "mass"
-    assert r.result["margin"] == pytest.approx(critical_half_angle(40.0, 20.0) - 27.1, abs=1e-9)
+    assert "radial stress field" in r.model and r.flow_pattern == "mass"
+    assert r.margin == pytest.approx(critical_half_angle(40.0, 20.0) - 27.1, abs=1e-9)
 
 
 def test_funnel_flow_takes_only_the_models_that_hold_there():
@@ -79,8 +79,8 @@ def test_funnel_flow_takes_only_the_models_that_hold_there():
                                           "particle_diameter": 0.002},
                              "hopper": {"geometry": "cone", "half_angle": 35.0, "outlet": 0.1}})
     d = run_design(scene)
-    assert d.steps["flow_pattern"].result["flow_pattern"] == "funnel"
-    assert [r["model"] for r in d.steps["discharge"].result["results"]] == ["beverloo"]
+    assert d.steps["flow_pattern"].flow_pattern == "funnel"
+    assert [r.model for r in d.steps["discharge"].results] == ["beverloo"]
 
 
 BEADS = {"material": {"phi": 30.0, "phi_w": 12.0, "bulk_density": 1500.0, "particle_density": 2500.0,
@@ -89,7 +89,7 @@ BEADS = {"material": {"phi": 30.0, "phi_w": 12.0, "bulk_density": 1500.0, "parti
 
 
 def _verdicts(data: dict) -> dict:
-    return {c["name"]: c["verdict"] for c in run_design(scene_from_dict(data)).steps["regime"].result["checks"]}
+    return {c.name: c.verdict for c in run_design(scene_from_dict(data)).steps["regime"].checks}
 
 
 def test_regime_checks_switch_for_a_fine_powder_in_air():
@@ -114,7 +114,7 @@ def test_regime_checks_switch_for_a_stiff_and_a_soft_contact():
 def test_the_regime_numbers_follow_their_definitions(nulls_without_reason):
     """k, α and Ba from their definitions; the Stokes number of §13.6.2 is Ba/9 (V = D γ̇), so it is reported
     inside the Bagnold check, not as a check of its own; a null value says why."""
-    d = run_design(scene_from_dict({**BEADS, "contact": {**CONTACT, "stiffness": 2e4}})).steps["regime"].result
+    d = run_design(scene_from_dict({**BEADS, "contact": {**CONTACT, "stiffness": 2e4}})).steps["regime"].to_dict()
     rate = d["shear_rate"]
     checks = {c["name"]: c for c in d["checks"]}
     assert set(checks) == {"campbell_stiffness", "solids_fraction", "bagnold_number"}
@@ -129,7 +129,7 @@ def test_the_regime_numbers_follow_their_definitions(nulls_without_reason):
                                                                                      * 0.002**2))
     assert "eq. 13.21" in checks["bagnold_number"]["equation"]
     assert checks["solids_fraction"]["value"] == pytest.approx(0.6)
-    regime = run_design(scene_from_dict(BEADS)).steps["regime"].result
+    regime = run_design(scene_from_dict(BEADS)).steps["regime"].to_dict()
     assert nulls_without_reason(regime) == [] and nulls_without_reason(d) == []
     bare = regime["checks"][0]
     assert bare["value"] is None and "[contact]" in bare["value_reason"]
@@ -193,14 +193,14 @@ def test_only_what_the_scene_asks_is_computed():
     data["material"]["flowability"] = 3.0
     d = run_design(scene_from_dict(data))
     assert "wall_loads" not in d.steps and "wall_loads" not in d.skipped
-    assert d.steps["flow_pattern"].result["flow_pattern"] == "funnel"
+    assert d.steps["flow_pattern"].flow_pattern == "funnel" and d.steps["outlet"].status == "skipped"
     assert "needs hopper.bin_width and hopper.bin_height" in d.skipped["outlet"]
 
 
 def _pattern(phi, phi_w, half_angle):
     return run_design(scene_from_dict({"material": {"phi": phi, "phi_w": phi_w, "bulk_density": 1500.0},
                                        "hopper": {"geometry": "cone", "half_angle": half_angle,
-                                                  "outlet": 0.1}})).steps["flow_pattern"].result
+                                                  "outlet": 0.1}})).steps["flow_pattern"]
 
 
 def test_a_field_whose_velocity_vanishes_inside_the_hopper_is_funnel_flow():
@@ -212,14 +212,14 @@ def test_a_field_whose_velocity_vanishes_inside_the_hopper_is_funnel_flow():
     from hopper.stress.radial import solve_radial_field
 
     wide, narrow = _pattern(25.0, 15.0, 45.0), _pattern(25.0, 15.0, 20.0)
-    assert wide["flow_pattern"] == "funnel" and narrow["flow_pattern"] == "mass"
+    assert wide.flow_pattern == "funnel" and narrow.flow_pattern == "mass"
     zero = solve_radial_field(25.0, 15.0, 45.0, "cone").velocity_zero_angle
-    assert zero is not None and f"vanishes at θ = {zero:.2f}°" in wide["reason"]
+    assert zero is not None and f"vanishes at θ = {zero:.2f}°" in wide.reason
     assert not discharge("mcjs", phi=25.0, phi_w=15.0, half_angle=45.0, outlet=0.1).applies
-    assert narrow["reason"] is None and narrow["margin_error"] is not None
+    assert narrow.reason is None and narrow.margin_error is not None
     low = _pattern(24.0, 12.0, 30.0)  # the error is the criteria's spread, not a tolerance (docs/reference.md §3.6)
-    lo, hi = low["limit_spread"]
-    assert low["margin_error"] == pytest.approx(hi - lo) and "indicative only" in low["reason"]
+    lo, hi = low.criteria.spread
+    assert low.margin_error == pytest.approx(hi - lo) and "indicative only" in low.reason
 
 
 @pytest.mark.parametrize("phi", [21.0, 22.0])
@@ -231,7 +231,7 @@ def test_a_steep_cone_whose_field_exists_to_the_flat_bottom_agrees_with_mcjs(phi
 
     r = _pattern(phi, 10.0, half_angle)
     assert not discharge("mcjs", phi=phi, phi_w=10.0, half_angle=half_angle, outlet=0.1).applies
-    assert r["flow_pattern"] == "funnel" and r["mass_flow_limit"] is None and "vanishes" in r["reason"]
+    assert r.flow_pattern == "funnel" and r.mass_flow_limit is None and "vanishes" in r.reason
 
 
 @pytest.mark.parametrize("phi, phi_w", [(40.0, 39.0), (60.0, 55.0)])
@@ -241,8 +241,8 @@ def test_a_negative_arnold_mclean_value_is_not_reported_as_a_limit(phi, phi_w):
 
     assert arnold_mclean_half_angle(phi, phi_w) < 0.0
     r = _pattern(phi, phi_w, 10.0)
-    assert r["flow_pattern"] == "funnel" and r["mass_flow_limit"] is None and r["margin"] is None
-    assert "at any half-angle" in r["reason"] and "no mass-flow limit" in r["reason"]
+    assert r.flow_pattern == "funnel" and r.mass_flow_limit is None and r.margin is None
+    assert "at any half-angle" in r.reason and "no mass-flow limit" in r.reason
 
 
 def test_a_solver_failure_leaves_the_flow_pattern_undetermined(monkeypatch):
@@ -255,7 +255,8 @@ def test_a_solver_failure_leaves_the_flow_pattern_undetermined(monkeypatch):
 
     monkeypatch.setattr(limits, "existence_limit", fails)
     r = _pattern(25.0, 15.0, 20.0)
-    assert r["flow_pattern"] == "undetermined" and "did not converge (test)" in r["reason"]
+    assert r.flow_pattern == "undetermined" and "did not converge (test)" in r.reason
+    assert (r.status, r.outcome.reason) == ("failed", r.reason)
 
 
 DEM_SCENE = """
@@ -315,14 +316,14 @@ def test_wall_loads_take_phi_w_from_a_table_at_the_stress_they_act_at():
 
     data = {"material": {"phi": 25.0, "wall_friction": [[0.01, 5.0], [1.0, 20.0]], "bulk_density": 1520.0},
             "hopper": {"geometry": "cone", "half_angle": 20.0, "outlet": 0.05, "bin_width": 0.3, "bin_height": 0.6}}
-    r = run_design(scene_from_dict(data)).steps["wall_loads"].result
+    r = run_design(scene_from_dict(data)).steps["wall_loads"].to_dict()
     direct = wall_loads(25.0, 20.0, 20.0, "cone", 0.05, 0.3, 0.6, 1520.0, rows=101)
     assert r["phi_w"] == pytest.approx(20.0, abs=1e-5) and r["phi_w_stress"] > 1.0
     assert r["peak_wall_normal_stress"] == pytest.approx(float(max(direct.slice_wall_normal_kpa.max(),
                                                                    direct.wall_normal_kpa.max())), rel=1e-6)
     assert "material.wall_friction" in r["phi_w_source"]
     given = run_design(scene_from_dict({**data, "material": {"phi": 25.0, "phi_w": 20.0, "bulk_density": 1520.0}}))
-    assert given.steps["wall_loads"].result["phi_w_source"] == "given (material.phi_w)"
+    assert given.steps["wall_loads"].wall.source == "given (material.phi_w)"
 
 
 def test_the_funnel_flow_janssen_peak_is_at_the_bottom_of_the_bin():
@@ -331,10 +332,10 @@ def test_the_funnel_flow_janssen_peak_is_at_the_bottom_of_the_bin():
     data = {"material": {"phi": 40.0, "phi_w": 20.0, "bulk_density": 1500.0},
             "hopper": {"geometry": "cone", "half_angle": 30.5, "outlet": 0.1, "bin_width": 1.2, "bin_height": 1.0}}
     d = run_design(scene_from_dict(data))
-    assert d.steps["flow_pattern"].result["flow_pattern"] == "funnel"
-    r = d.steps["wall_loads"].result
-    assert r["peak_height"] == pytest.approx(0.6 / math.tan(math.radians(30.5)))
-    assert r["peak_height_datum"] == "the hopper's virtual apex"
+    assert d.steps["flow_pattern"].flow_pattern == "funnel"
+    peak = d.steps["wall_loads"].peak
+    assert peak.height == pytest.approx(0.6 / math.tan(math.radians(30.5)))
+    assert peak.datum == "the hopper's virtual apex"
 
 
 @pytest.mark.parametrize("change, says", [
@@ -348,9 +349,11 @@ def test_no_discharge_rate_and_no_trusted_regime_where_nothing_can_discharge(cha
     for table, values in change.items():
         data[table] = {**data.get(table, {}), **values}
     d = run_design(scene_from_dict(data))
-    r = d.steps["discharge"].result
-    assert not any(x["applies"] for x in r["results"]) and says in r["reason"]
-    assert d.steps["regime"].result["shear_rate"] is None and "trusted" not in d.steps["regime"].result
+    r = d.steps["discharge"]
+    assert not any(x.applies for x in r.results) and says in r.reason
+    assert (r.status, r.outcome.reason) == ("not_applicable", r.reason)
+    regime = d.steps["regime"]
+    assert regime.shear_rate is None and "trusted" not in regime.to_dict() and regime.status == "not_applicable"
 
 
 def test_the_steps_echo_the_flow_pattern_they_assume_also_when_it_is_not_asked():
@@ -363,9 +366,9 @@ def test_the_steps_echo_the_flow_pattern_they_assume_also_when_it_is_not_asked()
     d = run_design(scene_from_dict(data))
     assert "flow_pattern" not in d.steps
     for name in ("discharge", "wall_loads"):
-        r = d.steps[name].result
-        assert r["flow_pattern"] == "funnel" and "analysis.flow_pattern = false" in r["flow_pattern_source"]
-    assert [x["model"] for x in d.steps["discharge"].result["results"]] == ["beverloo"]
+        assumed = d.steps[name].assumed
+        assert assumed.flow_pattern == "funnel" and "analysis.flow_pattern = false" in assumed.source
+    assert [x.model for x in d.steps["discharge"].results] == ["beverloo"]
     assert d.steps["wall_loads"].model.startswith("Janssen")
 
 
@@ -382,7 +385,7 @@ def _verdict_of(geometry: str, phi: float, phi_w: float, half_angle: float) -> d
     s = copy.deepcopy(default_scene().data)
     s["material"].update(phi=phi, phi_w=phi_w)
     s["hopper"].update(geometry=geometry, half_angle=half_angle)
-    return run_design(scene_from_dict(s)).steps["flow_pattern"].result
+    return run_design(scene_from_dict(s)).steps["flow_pattern"]
 
 
 def test_a_wedge_gets_a_verdict_with_its_margin_from_jenikes_plane_flow_chart():
@@ -393,17 +396,17 @@ def test_a_wedge_gets_a_verdict_with_its_margin_from_jenikes_plane_flow_chart():
 
     line = chart_limit(40.0, 20.0, "wedge")
     r = _verdict_of("wedge", 40.0, 20.0, 30.0)
-    assert (r["flow_pattern"], r["flow_pattern_uncertain"]) == ("mass", False)
-    assert r["margin"] == pytest.approx(line.critical_half_angle - 30.0) and r["margin_error"] == line.error
-    assert "Fig. 10.41" in r["reason"]
-    assert _verdict_of("wedge", 40.0, 20.0, 40.0)["flow_pattern"] == "funnel"
-    assert _verdict_of("wedge", 40.0, 20.0, line.critical_half_angle - 0.1)["flow_pattern_uncertain"]
+    assert (r.flow_pattern, r.uncertain) == ("mass", False)
+    assert r.margin == pytest.approx(line.critical_half_angle - 30.0) and r.margin_error == line.error
+    assert "Fig. 10.41" in r.reason
+    assert _verdict_of("wedge", 40.0, 20.0, 40.0).flow_pattern == "funnel"
+    assert _verdict_of("wedge", 40.0, 20.0, line.critical_half_angle - 0.1).uncertain
 
 
 def test_a_wedge_outside_the_charts_is_undetermined_and_says_why():
     r = _verdict_of("wedge", 22.0, 10.0, 20.0)
-    assert r["flow_pattern"] == "undetermined" and r["mass_flow_limit"] is None
-    assert "chart" in r["reason"] and "25" in r["reason"]
+    assert r.flow_pattern == "undetermined" and r.mass_flow_limit is None
+    assert "chart" in r.reason and "25" in r.reason and r.status == "not_applicable"
 
 
 def test_below_phi_28_the_spread_of_the_criteria_is_the_margins_error_and_inside_it_the_pattern_is_uncertain():
@@ -414,27 +417,28 @@ def test_below_phi_28_the_spread_of_the_criteria_is_the_margins_error_and_inside
 
     lo, hi = mass_flow_criteria(25.0, 15.0).spread
     r = _verdict_of("cone", 25.0, 15.0, 20.0)
-    assert (r["flow_pattern"], r["flow_pattern_uncertain"]) == ("mass", False)
-    assert r["margin_error"] == pytest.approx(hi - lo) and r["margin_error"] > 5.0
-    assert r["limit_spread"] == [lo, hi] and len(r["criteria"]) == 5
+    assert (r.flow_pattern, r.uncertain) == ("mass", False)
+    assert r.margin_error == pytest.approx(hi - lo) and r.margin_error > 5.0
+    assert r.to_dict()["limit_spread"] == [lo, hi] and len(r.criteria.criteria) == 5
     r = _verdict_of("cone", 25.0, 15.0, 42.0)
-    assert r["flow_pattern_uncertain"] and r["reason"].startswith("uncertain")
+    assert r.uncertain and r.reason.startswith("uncertain")
 
 
 def test_the_discharge_step_leads_with_the_recommended_rate_whose_velocity_the_regime_takes():
     """The built-in glass beads: the recommended model's rate and band (outside the DEM evidence: D/d = 21.7), and the
     regime checks at that model's outlet velocity, not the first model's."""
     d = run_design(default_scene())
-    r = d.steps["discharge"].result
-    rec = r["recommended"]
-    chosen = next(x for x in r["results"] if x["model"] == rec["model"])
-    assert rec["mass_flow_rate"] == chosen["mass_flow_rate"] and not rec["covered"]
-    lo, hi = rec["mass_flow_rate_band"]
-    assert lo == pytest.approx(rec["mass_flow_rate"] * (1 - rec["relative_error"]))
-    assert hi == pytest.approx(rec["mass_flow_rate"] * (1 + rec["relative_error"]))
+    r = d.steps["discharge"]
+    rec = r.recommendation
+    chosen = next(x for x in r.results if x.model == rec.model)
+    assert rec.mass_flow_rate == chosen.mass_flow_rate_kg_s and not rec.covered
+    lo, hi = rec.band
+    assert lo == pytest.approx(rec.mass_flow_rate * (1 - rec.relative_error))
+    assert hi == pytest.approx(rec.mass_flow_rate * (1 + rec.relative_error))
+    assert r.outcome.error == rec.relative_error
     area = math.pi * d.scene.hopper.outlet ** 2 / 4
-    assert d.steps["regime"].result["outlet_velocity"] == pytest.approx(chosen["volumetric_flow_rate"] / area)
-    assert summary_lines(d)[1][1].startswith(f"recommended {rec['model']}")
+    assert d.steps["regime"].outlet_velocity == pytest.approx(chosen.volumetric_flow_rate_m3_s / area)
+    assert summary_lines(d)[1][1].startswith(f"recommended {rec.model}")
 
 
 def test_the_scenes_annulus_k_reaches_every_discharge_model():
@@ -442,10 +446,10 @@ def test_the_scenes_annulus_k_reaches_every_discharge_model():
     evidence, which was measured with k = 1.5."""
     data = copy.deepcopy(default_scene().data)
     data["material"]["annulus_k"] = 1.0
-    r = run_design(scene_from_dict(data)).steps["discharge"].result
+    r = run_design(scene_from_dict(data)).steps["discharge"].to_dict()
     assert all(x["annulus_k"] == 1.0 for x in r["results"])
     assert "k = 1 (evidence k = 1.5)" in r["recommended"]["outside"]
-    default = {x["model"]: x["mass_flow_rate"] for x in run_design(default_scene()).steps["discharge"].result["results"]}
+    default = {x.model: x.mass_flow_rate_kg_s for x in run_design(default_scene()).steps["discharge"].results}
     d, outlet = data["material"]["particle_diameter"], data["hopper"]["outlet"]
     ratio = ((outlet - d) / (outlet - 1.5 * d)) ** 2.5
     for x in r["results"]:
@@ -489,12 +493,12 @@ def test_the_discharge_wall_load_and_outlet_steps_check_no_friction_angle_again(
     scene, measured = default_scene(), scene_from_dict(MEASURED)
     radial_field.cache_clear()  # the field behind mcjs and the stagnant-wall check is solved within the count
     calls = _count_friction_checks(monkeypatch)
-    model, result = design.discharge(scene, "mass")
-    assert [r["model"] for r in result["results"] if r["applies"]] and "mcjs" in model
-    assert design.wall_loads(scene, "mass")[1]["peak_wall_normal_stress"] > 0
+    result = design.discharge(scene, "mass")
+    assert [r.model for r in result.results if r.applies] and "mcjs" in result.model
+    assert design.wall_loads(scene, "mass").peak.stress > 0
     assert design._stagnant_wall(scene.material.phi, scene.material.wall_angle, scene.hopper.half_angle) is None
-    assert design.wall_loads(measured, "mass")[1]["phi_w_stress"] > 0
-    assert design.outlet(measured, "mass")[1]["min_outlet"] > 0
+    assert design.wall_loads(measured, "mass").wall.stress > 0
+    assert design.outlet(measured, "mass").design.min_outlet > 0
     assert calls == []
 
 
@@ -534,3 +538,63 @@ def test_the_outlet_and_wall_load_steps_build_no_flow_function_or_wall_friction(
         monkeypatch.setattr(cls, "__post_init__", lambda self, cls=cls: built.append(cls.__name__))
     design = run_design(scene)
     assert {"outlet", "wall_loads"} <= set(design.steps) and built == []
+
+
+def _fails(*args, **kwargs):
+    from hopper.errors import SolverFailure
+
+    raise SolverFailure("the shooting did not converge (test)")
+
+
+def test_a_step_whose_solver_fails_says_so_and_the_design_goes_on(monkeypatch):
+    """The wall loads' solver raises SolverFailure: the step is "failed" with the solver's message, the outlet and
+    regime steps after it are still answered, and the JSON and the text say so (exit 0)."""
+    from hopper.stress import walls
+
+    monkeypatch.setattr(walls, "wall_loads_checked", _fails)
+    d = run_design(scene_from_dict(MEASURED))
+    step = d.steps["wall_loads"]
+    assert (step.status, step.outcome.reason) == ("failed", "the shooting did not converge (test)")
+    assert d.steps["outlet"].status == d.steps["regime"].status == "answered"
+    assert d.skipped == {"wall_loads": "the shooting did not converge (test)"}
+    data = d.to_dict()
+    assert data["wall_loads"]["status"] == "failed" and "wall_loads" not in [s["name"] for s in data["steps"]]
+    assert ("wall loads", "not answered: the shooting did not converge (test)") in summary_lines(d)
+
+
+def test_a_flow_pattern_whose_solver_fails_is_undetermined_not_mass_flow(monkeypatch):
+    """The criteria beside the radial-field limit raise SolverFailure (the built-in φ = 25° beads take that path):
+    the flow pattern is not assumed to be mass flow; the steps after it take "undetermined" and say so."""
+    from hopper.stress import criteria
+
+    monkeypatch.setattr(criteria, "mass_flow_criteria", _fails)
+    d = run_design(default_scene())
+    assert d.steps["flow_pattern"].status == "failed"
+    assert d.steps["discharge"].assumed.flow_pattern == "undetermined"
+    assert "undetermined" in d.steps["wall_loads"].assumed.source
+    assert d.to_dict()["discharge"]["flow_pattern"] == "undetermined"
+
+
+def test_a_model_that_does_not_apply_is_not_applicable_beside_those_that_answer():
+    """φ = 25°, φ_w = 15°, a 45° cone with the pattern undetermined (every model runs): mcjs does not apply (the
+    field's velocity vanishes inside the hopper), the closed forms answer, so the step answers."""
+    from hopper import design
+
+    scene = scene_from_dict({"material": {"phi": 25.0, "phi_w": 15.0, "bulk_density": 1500.0,
+                                          "particle_diameter": 0.002},
+                             "hopper": {"geometry": "cone", "half_angle": 45.0, "outlet": 0.1}})
+    step = design.discharge(scene, "undetermined")
+    statuses = {r["model"]: r["status"] for r in step.to_dict()["results"]}
+    assert statuses["mcjs"] == "not_applicable" and statuses["beverloo"] == "answered"
+    assert step.status == "answered" and step.chosen.model != "mcjs"
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
+def test_the_json_has_a_status_for_every_step(path):
+    from hopper.results import STATUSES
+
+    d = json.loads(CliRunner().invoke(main, ["design", str(path), "--json"]).stdout)
+    names = [s["name"] for s in d["steps"]]
+    assert names and all(d[n]["status"] in STATUSES and s["status"] == d[n]["status"]
+                         for n, s in zip(names, d["steps"]))
+    assert all(d[n]["status"] in ("skipped", "failed") for n in d["skipped"])

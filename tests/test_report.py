@@ -54,8 +54,8 @@ def test_the_report_draws_the_wall_loads_the_design_computed(tmp_path, monkeypat
     from hopper.stress import walls
 
     design = run_design(default_scene())
-    profile = design.steps["wall_loads"].detail
-    assert design.steps["wall_loads"].result["peak_wall_normal_stress"] == pytest.approx(
+    profile = design.steps["wall_loads"].profile
+    assert design.steps["wall_loads"].peak.stress == pytest.approx(
         float(max(profile.wall_normal_kpa.max(), profile.slice_wall_normal_kpa.max())))
 
     def solved_again(*args, **kwargs):
@@ -150,9 +150,9 @@ def test_html_report_in_a_headless_browser(tmp_path):
     dom = subprocess.run([CHROMIUM, *FLAGS, *profile, "--dump-dom", page.as_uri()], capture_output=True, text=True,
                          timeout=120).stdout
     assert "<title>hopper design: glass beads</title>" in dom
-    flow = design.steps["flow_pattern"].result
-    assert f"{flow['mass_flow_limit']:.2f}°" in dom and "mass flow" in dom
-    assert f"{design.steps['wall_loads'].result['switch_stress']:.4g} kPa" in dom
+    flow = design.steps["flow_pattern"]
+    assert f"{flow.mass_flow_limit:.2f}°" in dom and "mass flow" in dom
+    assert f"{design.steps['wall_loads'].profile.switch_stress_kpa:.4g} kPa" in dom
     rects = [tuple(map(int, r.split(","))) for r in re.findall(r'data-rect="([\d,.-]+)"', dom)]
     assert len(rects) == 4
     shot = tmp_path / "shot.png"

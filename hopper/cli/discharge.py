@@ -6,8 +6,9 @@ from hopper.cli.app import bench, emit, main
 
 
 def flow_pattern_of(geometry: str, phi: float, phi_w: float, half_angle: float, outlet: float,
-                    density: float) -> tuple[str, dict]:
-    """(model, result) of `hopper design`'s flow-pattern step (hopper.design.flow_pattern) for this hopper."""
+                    density: float):
+    """`hopper design`'s flow-pattern step (hopper.design.flow_pattern, a hopper.steps.FlowPattern) for this
+    hopper."""
     from hopper.design import flow_pattern
     from hopper.scene import scene_from_dict
 
@@ -45,17 +46,15 @@ def discharge_command(geometry, phi, phi_w, half_angle, outlet, density, particl
         from hopper.validation import bulk_density, length
 
         check_inputs(geometry, phi, phi_w, half_angle)  # before the flow pattern, so that bad input names its option
-        pattern_model, pattern = flow_pattern_of(geometry, phi, phi_w, half_angle, length("outlet", outlet),
-                                                 bulk_density(density))
-        results, rec = recommended_discharge(pattern["flow_pattern"], pattern["flow_pattern_uncertain"], **kwargs)
+        pattern = flow_pattern_of(geometry, phi, phi_w, half_angle, length("outlet", outlet), bulk_density(density))
+        results, rec = recommended_discharge(pattern.flow_pattern, pattern.uncertain, **kwargs)
         data = {"recommended": rec.to_dict(), "results": [r.to_dict() for r in results],
-                "flow_pattern": pattern["flow_pattern"], "flow_pattern_uncertain": pattern["flow_pattern_uncertain"],
-                "flow_pattern_model": pattern_model}
+                "flow_pattern": pattern.flow_pattern, "flow_pattern_uncertain": pattern.uncertain,
+                "flow_pattern_model": pattern.model}
         unit = "kg/(s·m)" if plane else "kg/s"
         text = "\n".join([*format_recommendation(rec, unit),
-                          f"flow pattern: {pattern['flow_pattern']}" + (" (uncertain)" if
-                                                                        pattern["flow_pattern_uncertain"] else "")
-                          + f" [{pattern_model}]",
+                          f"flow pattern: {pattern.flow_pattern}" + (" (uncertain)" if pattern.uncertain else "")
+                          + f" [{pattern.model}]",
                           format_results(results, {m["model"]: m["relative_error"] for m in rec.models})])
         emit(data, as_json, text, plane=plane)
         return

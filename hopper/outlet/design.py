@@ -153,6 +153,13 @@ class OutletDesign:
     rathole_bounds: dict = field(default_factory=dict)
     caveats: tuple[str, ...] = ()
 
+    @property
+    def method(self) -> str:
+        """The design's method in words: against arching (mass flow) or ratholes (funnel flow)."""
+        return ("arching: critical point of the flow function and the flow-factor line, B_min = H σ_crit/(ρ_b g)"
+                if self.flow_pattern == "mass" else
+                "ratholes: D = G(φ) σc(σ1)/(ρ_b g), σ1 between Schulze's two bounds")
+
     def to_dict(self) -> dict:
         """The JSON vocabulary (hopper.units)."""
         cp = self.critical_point
@@ -167,9 +174,7 @@ class OutletDesign:
             "min_outlet": self.min_outlet, "min_outlet_reason": self.min_outlet_reason,
             "rathole_diameter": self.rathole_diameter, "rathole_diameter_reason": self.rathole_diameter_reason,
             **self.rathole_bounds, "caveats": list(self.caveats),
-            "method": ("arching: critical point of the flow function and the flow-factor line, B_min = H σ_crit/(ρ_b g)"
-                       if self.flow_pattern == "mass" else
-                       "ratholes: D = G(φ) σc(σ1)/(ρ_b g), σ1 between Schulze's two bounds"),
+            "method": self.method,
             "sources": [ARCHING_SOURCES["flow_factor"], SOURCES["critical_outlet"], SOURCES["rathole"]],
         }
 
