@@ -23,6 +23,12 @@ Model choice, per question:
 * funnel-flow field: the kinematic model (FiPy) for a flat-bottomed bin.
 * regime: the dimensional checks of hopper.regime at the outlet, before the quasi-static results are trusted.
 * DEM: only when [analysis] dem = true.
+
+Every step answers with its typed result (hopper.steps), which carries its Outcome (hopper.results: the model, the
+status "answered", "not_applicable", "failed" or "skipped", why, the stated error, the time); `Design.to_dict` (the
+JSON of `hopper design --json`), the text summary and the report are written from them. A step stopped by a
+HopperError keeps the status of the exception's type and its message, and the design goes on; a flow pattern that
+could not be found is "undetermined" for the steps after it, never an assumed mass flow.
 """
 from __future__ import annotations
 
@@ -174,9 +180,10 @@ def _stagnant_wall(phi: float, phi_w: float, half_angle: float) -> tuple[str, st
         return "undetermined", f"the radial field at this half-angle could not be solved: {exc}", status_of(exc)
     if zero is None:
         return None
-    return "funnel", (f"the field's velocity vanishes at θ = {zero:.2f}° inside this hopper (half-angle "
-                      f"{half_angle:g}°): the material next to the wall is stagnant and mcjs does not apply "
-                      "(docs/reference.md §2.5), so it is funnel flow although the radial field exists there"), ANSWERED
+    why = (f"the field's velocity vanishes at θ = {zero:.2f}° inside this hopper (half-angle {half_angle:g}°): the "
+           "material next to the wall is stagnant and mcjs does not apply (docs/reference.md §2.5), so it is funnel "
+           "flow although the radial field exists there")
+    return "funnel", why, ANSWERED
 
 
 def _arnold_mclean(phi: float, phi_w: float) -> tuple[float | None, str | None]:
@@ -541,6 +548,7 @@ def _regime_lines(r: Regime) -> list[tuple[str, str]]:
                        + ("" if c.extra.get("stokes_number") is None else
                           f"(= 9 × the Stokes number {c.extra['stokes_number']:.3g}: one group) ") + c.verdict
                        for c in r.checks)
-    out = [("regime", f"γ̇ ≈ {r.shear_rate:.3g} 1/s at the outlet: {checks}" + ("" if r.trusted else f"; {r.reason}"))]
+    text = f"γ̇ ≈ {r.shear_rate:.3g} 1/s at the outlet: {checks}" + ("" if r.trusted else f"; {r.reason}")
+    out = [("regime", text)]
     return out + [(f"  {c.name.replace('_', ' ')}", c.consequence) for c in r.checks
                   if c.verdict in ("fails", "caution")]

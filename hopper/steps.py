@@ -7,8 +7,19 @@ A step the design did not answer (skipped, or stopped by an exception) is an `Un
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from hopper.results import ANSWERED, NOT_APPLICABLE, Outcome, applies_status
+
+if TYPE_CHECKING:  # the models' own results, imported only for their names (each step imports its model lazily)
+    from hopper.dem.simulate import DemResult
+    from hopper.flow.discharge import DischargeResult
+    from hopper.flow.kinematic import KinematicFlow
+    from hopper.flow.recommend import Recommendation
+    from hopper.outlet.design import OutletDesign
+    from hopper.regime import Check
+    from hopper.stress import walls
+    from hopper.stress.criteria import MassFlowCriteria
 
 
 class StepResult:
@@ -54,6 +65,10 @@ class AssumedPattern:
         return {"flow_pattern": self.flow_pattern, "flow_pattern_source": self.source}
 
 
+def _assumed(assumed: AssumedPattern | None) -> dict:
+    return {} if assumed is None else assumed.to_dict()
+
+
 @dataclass(frozen=True)
 class WallAngle:
     """The wall friction angle φ_w a step took (deg), where it came from, and the stress it was read at from a
@@ -82,7 +97,7 @@ class FlowPattern(StepResult):
     margin: float | None
     reason: str | None
     wall: WallAngle | None = None
-    criteria: object = None
+    criteria: MassFlowCriteria | None = None
 
     @property
     def margin_error(self) -> float | None:
@@ -103,14 +118,14 @@ class Discharge(StepResult):
     recommended rate's relative error."""
 
     outcome: Outcome
-    results: tuple
-    recommendation: object
+    results: tuple[DischargeResult, ...]
+    recommendation: Recommendation | None
     spread: float | None
     reason: str | None
     assumed: AssumedPattern | None = None
 
     @property
-    def chosen(self):
+    def chosen(self) -> DischargeResult | None:
         """The result whose rate the regime checks take: the recommended model's, else the first that applies."""
         applying = [r for r in self.results if r.applies]
         rec = self.recommendation
@@ -121,7 +136,7 @@ class Discharge(StepResult):
         rec = self.recommendation
         return {**self._head(), "recommended": None if rec is None else rec.to_dict(),
                 "results": [{**r.to_dict(), "status": applies_status(r.applies)} for r in self.results],
-                "spread": self.spread, "reason": self.reason, **({} if self.assumed is None else self.assumed.to_dict())}
+                "spread": self.spread, "reason": self.reason, **_assumed(self.assumed)}
 
 
 @dataclass(frozen=True)
@@ -147,7 +162,7 @@ class WallLoads(StepResult):
     peak: PeakWallStress
     wall: WallAngle
     reason: str | None
-    profile: object = None
+    profile: walls.WallLoads | None = None
     assumed: AssumedPattern | None = None
 
     def to_dict(self) -> dict:
@@ -158,7 +173,7 @@ class WallLoads(StepResult):
                 "peak_height_datum": p.datum, "peak_region": p.region,
                 **({} if p.model is None else {"peak_model": p.model}),
                 "switch_stress": None if loads is None else loads.switch_stress_kpa, **hopper,
-                **self.wall.to_dict(), "reason": self.reason, **({} if self.assumed is None else self.assumed.to_dict())}
+                **self.wall.to_dict(), "reason": self.reason, **_assumed(self.assumed)}
 
 
 #: the OutletDesign keys the design's outlet step leaves out: the scene's own inputs, and the model (its method is
@@ -172,7 +187,7 @@ class Outlet(StepResult):
     the design it made, `assumed` adds where that came from."""
 
     outcome: Outcome
-    design: object
+    design: OutletDesign
     assumed: AssumedPattern | None = None
 
     def to_dict(self) -> dict:
@@ -186,7 +201,7 @@ class FunnelFlow(StepResult):
     """The kinematic model's field in a flat-bottomed bin (hopper.flow.kinematic.KinematicFlow)."""
 
     outcome: Outcome
-    flow: object
+    flow: KinematicFlow
 
     def to_dict(self) -> dict:
         f = self.flow
@@ -203,7 +218,7 @@ class Regime(StepResult):
     outcome: Outcome
     outlet_velocity: float | None
     shear_rate: float | None
-    checks: tuple = ()
+    checks: tuple[Check, ...] = ()
 
     @property
     def failed(self) -> list[str]:
@@ -237,7 +252,7 @@ class Dem(StepResult):
     DEM's own `status` (its measurement's, e.g. "measured"), which the step's outcome status does not replace."""
 
     outcome: Outcome
-    run: object
+    run: DemResult
 
     def to_dict(self) -> dict:
         r = self.run
