@@ -93,13 +93,16 @@ STEP_MODELS = {
 }
 
 
-def _timed(name: str, run):
+def _timed(name: str, run, skips: bool = False):
     """The typed result of run() with the time it took (s) in its outcome; a HopperError it raises becomes an
-    Unanswered step with the status of its type (hopper.results.status_of) and its message."""
+    Unanswered step with the status of its type (hopper.results.status_of) and its message. InvalidInput is bad input
+    (exit 2 in the CLI) unless the step `skips`: then it names what the scene does not give that step's model."""
     start = time.perf_counter()
     try:
         result = run()
     except HopperError as exc:
+        if isinstance(exc, InvalidInput) and not skips:
+            raise
         result = Unanswered(outcome_of(STEP_MODELS[name], exc))
     return replace(result, outcome=result.outcome.timed(time.perf_counter() - start))
 
@@ -416,7 +419,7 @@ def run_design(scene: DesignScene, progress=None) -> Design:
                               ("outlet", a["outlet"], lambda: outlet(scene, pattern))):
         if wanted:
             say(name.replace("_", " "))
-            design.steps[name] = assuming(_timed(name, run))
+            design.steps[name] = assuming(_timed(name, run, skips=True))  # a bin's size, a flow function
     if a["funnel_flow"]:
         if scene.hopper.flat_bottom:
             say("funnel-flow field")

@@ -598,3 +598,17 @@ def test_the_json_has_a_status_for_every_step(path):
     assert names and all(d[n]["status"] in STATUSES and s["status"] == d[n]["status"]
                          for n, s in zip(names, d["steps"]))
     assert all(d[n]["status"] in ("skipped", "failed") for n in d["skipped"])
+
+
+def test_bad_input_inside_a_step_is_an_error_not_a_skipped_step(monkeypatch):
+    """InvalidInput from the discharge step is bad input (exit 2, one line), not a step the design leaves out; only
+    the wall loads and the outlet skip with what the scene does not give them (a bin's size, a flow function)."""
+    from hopper import design
+    from hopper.errors import InvalidInput
+
+    def bad(*args, **kwargs):
+        raise InvalidInput("outlet = -1 m must be positive (test)")
+
+    monkeypatch.setattr(design, "discharge", bad)
+    r = CliRunner().invoke(main, ["design"])
+    assert r.exit_code == 2 and "hopper: error: outlet = -1 m must be positive (test)" in r.output
