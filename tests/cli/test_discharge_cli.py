@@ -24,8 +24,8 @@ def test_one_model_json():
 
 def test_default_is_the_recommended_rate_with_its_band_and_the_models_beside_it():
     """Without --model: the recommended rate leads; the default glass beads (20°, D/d = 21.7) lie outside the DEM
-    evidence (the cone swept across D/d at 15° and 25°, to D/d = 16 and 12), which the result says by dimension, and
-    its band is wider than the nearest evidence's error."""
+    evidence by D/d only (the cone swept across D/d at 20° reaches D/d = 16, a factor 1.36 short), which the result
+    says by dimension, and its band is wider than the nearest evidence's error."""
     result = run("--json")
     assert result.exit_code == 0, result.output
     data = json.loads(result.output)
@@ -33,7 +33,7 @@ def test_default_is_the_recommended_rate_with_its_band_and_the_models_beside_it(
     assert rec["model"] in {r["model"] for r in data["results"] if r["applies"]}
     lo, hi = rec["mass_flow_rate_band"]
     assert lo < rec["mass_flow_rate"] < hi and rec["relative_error"] > 0
-    assert not rec["covered"] and [o.split(" (")[0] for o in rec["outside"]] == ["half-angle 20°", "D/d = 21.7"]
+    assert not rec["covered"] and [o.split(" (")[0] for o in rec["outside"]] == ["D/d = 21.7"]
     assert rec["relative_error"] > rec["evidence"][0]["rms_relative_error"]
     assert rec["evidence"][0]["kind"] == "DEM" and data["flow_pattern"] == "mass"
     assert data["units"]["mass_flow_rate_band"] == "kg/s"

@@ -115,12 +115,14 @@ def test_the_recommendation_as_text_gives_the_band_and_says_when_outside():
 
 def test_the_package_evidence_on_its_own_sweeps():
     """On the DEM sweeps' own scenes (D/d = 8, the size term on) the rule picks the model with the smallest error the
-    table holds: Beverloo in the φ = 23.6° cone (8.3 %), Johanson in the φ = 35.5° cone (9.1 %)."""
+    table holds, at the largest error over the rows that cover the scene: Beverloo in the φ = 23.6° cone (8.7 %, the
+    8 d point of the sweep over outlets at 20°; 8.3 % over the half-angle sweep), Johanson in the φ = 35.5° cone
+    (9.1 %). Regression pins of docs/crosscheck.md's evidence table."""
     rows = read_evidence()
     assert {r.kind for r in rows} == {"DEM"}
     cone = dict(phi_w=14.82, outlet=0.024, particle_diameter=0.003)
     _, soft = recommended_discharge("mass", phi=23.56, half_angle=20.0, **cone)
     _, hard = recommended_discharge("mass", phi=35.45, half_angle=20.0, **{**cone, "phi_w": 16.7})
-    assert soft.covered and soft.model == "beverloo" and soft.relative_error == pytest.approx(0.0833, abs=5e-4)
+    assert soft.covered and soft.model == "beverloo" and soft.relative_error == pytest.approx(0.0875, abs=5e-4)
     assert hard.covered and hard.model == "johanson" and hard.relative_error == pytest.approx(0.0906, abs=5e-4)
     assert all("crosscheck" in e.source for e in soft.evidence + hard.evidence)
