@@ -12,7 +12,10 @@ from hopper.cli.app import document, emit, main
 @opt.JSON
 def design_command(scene_file: str | None, report: str | None, as_json: bool) -> None:
     """Design one hopper from a scene file (TOML; the built-in glass-bead cone without one): flow pattern and its
-    margin, discharge by every applicable model, wall loads, outlet, regime checks, and a report."""
+    margin, discharge by every applicable model, wall loads, outlet, regime checks, and a report.
+
+    Exit status: 0 done, each step answered or saying why not ("not answered: ...", its status in the JSON:
+    answered, not_applicable, failed or skipped); 2 bad input."""
     import sys
 
     from hopper.cli import progress
