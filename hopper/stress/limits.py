@@ -28,7 +28,7 @@ from hopper.errors import NoMassFlowLimit, NoRadialField, SolverFailure
 from hopper.stress import brent, kernels, outcomes
 from hopper.stress.equations import VELOCITY_POLE_DEG, wall_beta
 from hopper.stress.shooting import PLATEAU_X, Problem, Shooter, explore, find_root, make_problem
-from hopper.validation import friction_pair
+from hopper.validation import friction_pair, in_open_range
 
 #: the mass-flow limit is located to this accuracy in θ_w (rad, the width of the final bisection bracket)
 _THETA_TOL = math.radians(1e-3)
@@ -282,29 +282,51 @@ def _bracket_limit(exists, phi: float, phi_w: float, geometry: str) -> tuple[flo
     return None
 
 
+#: the velocity limit's search decides a half-angle without a converged field on the nearest one below it, on a grid of
+#: tol/2, that has one, at most this far down (deg): the existence limit's own scan step, over which it may step over
+#: holes too. Measured (2026-12-21, φ = 20–30° × φ_w = 0–0.9 φ, 0.1° scans, then 0.0025° ones over the last 1.5°):
+#: fields go missing only within 1.6° of the existence limit, in runs of at most 8 probes (0.02°)
+VELOCITY_HOLE_SEARCH = math.degrees(_SCAN_STEP)
+
+
 def velocity_limit(phi: float, phi_w: float, geometry: str = "cone", tol: float = 0.005) -> float | None:
     """The smallest half-angle (deg, to ±tol) at which the radial field's velocity profile f(θ) vanishes inside the
     hopper (ψ reaches 135°, docs/reference.md §2.5), or None if it does not below the existence limit.
 
     A diagnostic candidate for a flow-pattern boundary, not Jenike's criterion (docs/reference.md §3.3). Found by
-    bisection on ψ_max ≥ 135° between a narrow hopper, where ψ stays below its wall value ψ_w, and the existence
-    limit. Raises NoMassFlowLimit if ψ_w ≥ 135° (f vanishes at the wall at every half-angle), and SolverFailure if a
-    half-angle inside the existence limit has no converged field, so that the bisection cannot decide there.
+    bisection on ψ_max ≥ 135° between a narrow hopper, where ψ stays below its wall value ψ_w, and 0.01° below the
+    existence limit (`field_psi_max`, ψ_max: the largest ψ across the field). Raises NoMassFlowLimit if ψ_w ≥ 135° (f
+    vanishes at the wall at every half-angle).
+
+    Where fields come and go (φ ≲ 25°, within about 1.5° of the existence limit: docs/models.md) a half-angle of the
+    search without a converged field is decided on the nearest one below it, on the grid θ − k tol/2, that has one,
+    at most VELOCITY_HOLE_SEARCH = 0.25° down. ψ_max grows with θ_w where fields exist (measured over φ = 20–30°:
+    never falling by more than 2e-7°), so the answer is then the smallest half-angle with a converged field whose
+    profile vanishes, to ±tol on that grid, and None says that f stays positive in the field at the nearest such
+    half-angle at or below the existence limit − 0.01°. SolverFailure if no field exists within 0.25° below a
+    probe, so that the search cannot decide there. tol in (1e-4°, 1°).
     """
     phi, phi_w = friction_pair(phi, phi_w)
+    tol = in_open_range("tol", tol, 1e-4, 1.0, "°")
     psi_wall = 90.0 + math.degrees(wall_beta(math.radians(phi), math.radians(phi_w)))
     if psi_wall >= VELOCITY_POLE_DEG:
         raise NoMassFlowLimit(f"the radial velocity profile vanishes at the wall at every half-angle: ψ_w = 90° + β_w "
                               f"= {psi_wall:.2f}° ≥ {VELOCITY_POLE_DEG:g}° (φ = {phi:g}°, φ_w = {phi_w:g}°)")
     top = existence_limit(phi, phi_w, geometry)
     hi = (top if top is not None else 89.9) - 0.01
+    step = 0.5 * tol
+    probes = 1 + math.floor(VELOCITY_HOLE_SEARCH / step + 1e-9)
 
     def vanishes(theta_w: float) -> bool:
-        try:
-            return field_psi_max(phi, phi_w, theta_w, geometry, rtol=1e-9) >= VELOCITY_POLE_DEG
-        except NoRadialField as exc:
-            raise SolverFailure(f"the velocity limit could not be located: no converged radial field at "
-                                f"{theta_w:.3f}°, inside the existence limit ({exc})") from None
+        """ψ_max ≥ 135° in the field at θ_w, or at the nearest half-angle below it with one."""
+        for k in range(probes):
+            try:
+                return field_psi_max(phi, phi_w, theta_w - k * step, geometry, rtol=1e-9) >= VELOCITY_POLE_DEG
+            except NoRadialField as exc:
+                missing = exc
+        raise SolverFailure(f"the velocity limit could not be located: no converged radial field at {theta_w:.3f}° "
+                            f"nor within {VELOCITY_HOLE_SEARCH:g}° below it (probed every {step:g}°), inside the "
+                            f"existence limit ({missing})")
 
     if not vanishes(hi):
         return None
