@@ -1,10 +1,11 @@
 """The mass-flow limit (hopper/stress/limits.py)."""
 import math
 
+import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from hopper.errors import SolverFailure
+from hopper.errors import InvalidInput, SolverFailure
 from hopper import (NoMassFlowLimit, NoRadialField, arnold_mclean_half_angle, critical_half_angle, existence_limit,
                     solve_radial_field, velocity_limit)
 from hopper.stress import descent, limits, shooting
@@ -162,14 +163,91 @@ def test_velocity_limit_refuses_a_wall_state_beyond_the_pole():
 
 
 def test_velocity_limit_is_not_made_up_from_a_failed_solve(monkeypatch):
-    """A half-angle inside the existence limit without a converged field is a failure of the search, not "the
-    velocity vanishes there"."""
+    """A half-angle inside the existence limit without a converged field, nor one within 0.25° below it, is a
+    failure of the search, not "the velocity vanishes there"."""
     def fail(*args, **kwargs):
         raise NoRadialField("forced failure")
 
     monkeypatch.setattr(limits, "field_psi_max", fail)
-    with pytest.raises(SolverFailure, match="velocity limit could not be located"):
+    with pytest.raises(SolverFailure, match="velocity limit could not be located.*within 0.25° below"):
         velocity_limit(50.0, 20.0, "wedge")
+
+
+def _first_vanishing(phi, phi_w, angles):
+    """Brute force: the first of `angles` (deg, rising) with a converged cone field whose ψ_max reaches 135°, or
+    None; half-angles without a field are skipped."""
+    for theta_w in angles:
+        try:
+            if limits.field_psi_max(phi, phi_w, float(theta_w), "cone", 1e-9) >= 135.0:
+                return float(theta_w)
+        except NoRadialField:
+            continue
+    return None
+
+
+#: cones whose field is missing at the velocity search's first probe, 0.01° below the existence limit: the old search
+#: raised SolverFailure there (9 of the 210 cones of φ = 20–30° (0.5° steps) × φ_w = 0–0.9 φ (0.1 φ steps), measured
+#: 2026-12-21), these four with one of each φ; and the glass beads, φ = 25°, φ_w = 15°, where fields come and go in
+#: the last 0.07° below the existence limit 46.47°
+HOLE_CASES = [(24.0, 7.2), (24.5, 0.0), (24.5, 14.7), (25.0, 22.5)]
+
+
+@pytest.mark.parametrize("phi, phi_w", HOLE_CASES + [(25.0, 15.0)])
+def test_velocity_limit_where_fields_come_and_go_agrees_with_a_brute_force_scan(phi, phi_w):
+    """The answer is the first half-angle whose converged field's ψ_max reaches 135° on a 0.001° scan around it
+    (±tol = 0.005°), and a 0.25° scan from 0.5° up to 0.01° below the existence limit finds it within a step."""
+    top = existence_limit(phi, phi_w) - 0.01
+    if (phi, phi_w) in HOLE_CASES:
+        with pytest.raises(NoRadialField):
+            limits.field_psi_max(phi, phi_w, top, "cone", 1e-9)
+    v = velocity_limit(phi, phi_w)
+    coarse = _first_vanishing(phi, phi_w, [*np.arange(0.5, top, 0.25), top])
+    assert coarse - 0.25 <= v <= coarse
+    assert _first_vanishing(phi, phi_w, v + np.arange(-20, 21) * 1e-3) == pytest.approx(v, abs=0.005)
+
+
+@pytest.mark.parametrize("hole, expect", [(0.1, "upper end"), (0.3, "failure")])
+def test_velocity_limit_decides_a_probe_in_a_hole_on_the_nearest_field_below(monkeypatch, hole, expect):
+    """No field over a band of half-angles around the velocity limit v (φ = 50°, φ_w = 20°, wedge): narrower than
+    0.25°, the answer is the smallest half-angle with a field whose profile vanishes, the band's upper end (±tol);
+    wider, no field within 0.25° below a probe in it, SolverFailure."""
+    v = velocity_limit(50.0, 20.0, "wedge")
+    band = (v - hole / 2, v + hole / 2)
+    solve = limits.field_psi_max
+
+    def with_hole(phi, phi_w, half_angle, geometry, rtol):
+        if band[0] < half_angle < band[1]:
+            raise NoRadialField("a hole")
+        return solve(phi, phi_w, half_angle, geometry, rtol)
+
+    monkeypatch.setattr(limits, "field_psi_max", with_hole)
+    if expect == "upper end":
+        assert velocity_limit(50.0, 20.0, "wedge") == pytest.approx(band[1], abs=0.005)
+    else:
+        with pytest.raises(SolverFailure, match="within 0.25° below"):
+            velocity_limit(50.0, 20.0, "wedge")
+
+
+def test_velocity_limit_with_no_field_at_its_top_probe_decides_below_it(monkeypatch):
+    """φ = 40°, φ_w = 20° (cone): f stays positive up to the existence limit (None); with the field missing at the
+    top probe (0.01° below the limit) and 0.1° under it, the field below says the same, not SolverFailure."""
+    top = existence_limit(40.0, 20.0) - 0.01
+    solve = limits.field_psi_max
+
+    def with_hole(phi, phi_w, half_angle, geometry, rtol):
+        if half_angle > top - 0.1:
+            raise NoRadialField("a hole")
+        return solve(phi, phi_w, half_angle, geometry, rtol)
+
+    assert velocity_limit(40.0, 20.0) is None
+    monkeypatch.setattr(limits, "field_psi_max", with_hole)
+    assert velocity_limit(40.0, 20.0) is None
+
+
+@pytest.mark.parametrize("tol", [0.0, 1e-5, 2.0, math.nan])
+def test_velocity_limit_refuses_a_tolerance_it_cannot_reach(tol):
+    with pytest.raises(InvalidInput, match="tol"):
+        velocity_limit(50.0, 20.0, "wedge", tol=tol)
 
 
 def test_a_negative_arnold_mclean_value_is_no_limit():
