@@ -222,6 +222,21 @@ def test_a_field_whose_velocity_vanishes_inside_the_hopper_is_funnel_flow():
     assert low["margin_error"] == pytest.approx(hi - lo) and "indicative only" in low["reason"]
 
 
+def test_where_fields_come_and_go_the_velocity_criterion_is_where_the_design_finds_the_wall_stagnant():
+    """φ = 24.5°, φ_w = 14.7°: no field 0.01° below the existence limit 54.67°, where the velocity search starts (it
+    raised SolverFailure there). The velocity criterion the flow pattern reports lies inside the spread, and it is
+    where the design's own field (its velocity profile, solved at the half-angle) starts to vanish inside the
+    hopper: funnel flow 0.05° above it, mass flow 0.05° below."""
+    r = _pattern(24.5, 14.7, 40.0)
+    row = {c["criterion"]: c for c in r["criteria"]}["velocity"]
+    v = row["mass_flow_limit"]
+    assert v is not None and row["mass_flow_limit_reason"] is None
+    assert r["limit_spread"][0] <= v <= r["mass_flow_limit"]
+    above, below = _pattern(24.5, 14.7, v + 0.05), _pattern(24.5, 14.7, v - 0.05)
+    assert above["flow_pattern"] == "funnel" and "vanishes" in above["reason"]
+    assert below["flow_pattern"] == "mass" and "vanishes" not in below["reason"]
+
+
 @pytest.mark.parametrize("phi", [21.0, 22.0])
 @pytest.mark.parametrize("half_angle", [80.0, 85.0, 89.9])
 def test_a_steep_cone_whose_field_exists_to_the_flat_bottom_agrees_with_mcjs(phi, half_angle):

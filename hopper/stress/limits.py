@@ -284,8 +284,9 @@ def _bracket_limit(exists, phi: float, phi_w: float, geometry: str) -> tuple[flo
 
 #: the velocity limit's search decides a half-angle without a converged field on the nearest one below it, on a grid of
 #: tol/2, that has one, at most this far down (deg): the existence limit's own scan step, over which it may step over
-#: holes too. Measured (2026-12-21, φ = 20–30° × φ_w = 0–0.9 φ, 0.1° scans, then 0.0025° ones over the last 1.5°):
-#: fields go missing only within 1.6° of the existence limit, in runs of at most 8 probes (0.02°)
+#: holes too. Measured (2026-12-21, φ = 20–30° × φ_w = 0–0.9 φ in 0.5° × 0.1 φ steps, 0.1° scans of θ_w, then
+#: 0.0025° ones over the last 1.5° where fields were missing): fields go missing only for φ ≤ 25°, within 1.8° of
+#: the existence limit, in runs of at most 8 probes (0.02°)
 VELOCITY_HOLE_SEARCH = math.degrees(_SCAN_STEP)
 
 
@@ -298,10 +299,10 @@ def velocity_limit(phi: float, phi_w: float, geometry: str = "cone", tol: float 
     existence limit (`field_psi_max`, ψ_max: the largest ψ across the field). Raises NoMassFlowLimit if ψ_w ≥ 135° (f
     vanishes at the wall at every half-angle).
 
-    Where fields come and go (φ ≲ 25°, within about 1.5° of the existence limit: docs/models.md) a half-angle of the
+    Where fields come and go (φ ≤ 25°, within 1.8° of the existence limit: docs/models.md) a half-angle of the
     search without a converged field is decided on the nearest one below it, on the grid θ − k tol/2, that has one,
-    at most VELOCITY_HOLE_SEARCH = 0.25° down. ψ_max grows with θ_w where fields exist (measured over φ = 20–30°:
-    never falling by more than 2e-7°), so the answer is then the smallest half-angle with a converged field whose
+    at most VELOCITY_HOLE_SEARCH = 0.25° down. ψ_max grows with θ_w where fields exist (measured over φ = 20–30° in
+    0.1° steps of θ_w: never falling by more than 2e-7°), so the answer is then the smallest half-angle with a converged field whose
     profile vanishes, to ±tol on that grid, and None says that f stays positive in the field at the nearest such
     half-angle at or below the existence limit − 0.01°. SolverFailure if no field exists within 0.25° below a
     probe, so that the search cannot decide there. tol in (1e-4°, 1°).

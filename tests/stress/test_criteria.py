@@ -45,3 +45,15 @@ def test_a_field_up_to_89_9_degrees_bounds_the_spread_from_above():
     lo, hi = c.spread
     assert lo == c.values["arnold_mclean"] and hi == 89.9 and c.inside_spread(60.0)
     assert "existence ≥ 89.90°" in c.summary()
+
+
+def test_where_fields_come_and_go_below_the_existence_limit_the_velocity_criterion_still_gives_its_value():
+    """φ = 24°, φ_w = 7.2°: no field 0.01° below the existence limit 81.99°, where the velocity search starts (it
+    raised SolverFailure there, and the criterion was missing); the criterion is the velocity limit, inside the
+    spread, between Arnold–McLean and the existence limit, as at φ = 25° (above)."""
+    from hopper.stress.limits import velocity_limit
+
+    c = mass_flow_criteria(24.0, 7.2)
+    assert c.values["velocity"] == velocity_limit(24.0, 7.2)
+    assert c.values["arnold_mclean"] <= c.values["velocity"] <= c.values["existence"]
+    assert c.inside_spread(c.values["velocity"])
