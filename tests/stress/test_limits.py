@@ -206,6 +206,18 @@ def test_velocity_limit_where_fields_come_and_go_agrees_with_a_brute_force_scan(
     assert _first_vanishing(phi, phi_w, v + np.arange(-20, 21) * 1e-3) == pytest.approx(v, abs=0.005)
 
 
+def _no_field_between(monkeypatch, lo, hi):
+    """No converged field at half-angles in (lo, hi) (deg), as where fields come and go; the real one elsewhere."""
+    solve = limits.field_psi_max
+
+    def with_hole(phi, phi_w, half_angle, geometry, rtol):
+        if lo < half_angle < hi:
+            raise NoRadialField("a hole")
+        return solve(phi, phi_w, half_angle, geometry, rtol)
+
+    monkeypatch.setattr(limits, "field_psi_max", with_hole)
+
+
 @pytest.mark.parametrize("hole, expect", [(0.1, "upper end"), (0.3, "failure")])
 def test_velocity_limit_decides_a_probe_in_a_hole_on_the_nearest_field_below(monkeypatch, hole, expect):
     """No field over a band of half-angles around the velocity limit v (φ = 50°, φ_w = 20°, wedge): narrower than
@@ -213,14 +225,7 @@ def test_velocity_limit_decides_a_probe_in_a_hole_on_the_nearest_field_below(mon
     wider, no field within 0.25° below a probe in it, SolverFailure."""
     v = velocity_limit(50.0, 20.0, "wedge")
     band = (v - hole / 2, v + hole / 2)
-    solve = limits.field_psi_max
-
-    def with_hole(phi, phi_w, half_angle, geometry, rtol):
-        if band[0] < half_angle < band[1]:
-            raise NoRadialField("a hole")
-        return solve(phi, phi_w, half_angle, geometry, rtol)
-
-    monkeypatch.setattr(limits, "field_psi_max", with_hole)
+    _no_field_between(monkeypatch, *band)
     if expect == "upper end":
         assert velocity_limit(50.0, 20.0, "wedge") == pytest.approx(band[1], abs=0.005)
     else:
@@ -232,15 +237,8 @@ def test_velocity_limit_with_no_field_at_its_top_probe_decides_below_it(monkeypa
     """φ = 40°, φ_w = 20° (cone): f stays positive up to the existence limit (None); with the field missing at the
     top probe (0.01° below the limit) and 0.1° under it, the field below says the same, not SolverFailure."""
     top = existence_limit(40.0, 20.0) - 0.01
-    solve = limits.field_psi_max
-
-    def with_hole(phi, phi_w, half_angle, geometry, rtol):
-        if half_angle > top - 0.1:
-            raise NoRadialField("a hole")
-        return solve(phi, phi_w, half_angle, geometry, rtol)
-
     assert velocity_limit(40.0, 20.0) is None
-    monkeypatch.setattr(limits, "field_psi_max", with_hole)
+    _no_field_between(monkeypatch, top - 0.1, 90.0)
     assert velocity_limit(40.0, 20.0) is None
 
 
