@@ -228,13 +228,13 @@ def test_where_fields_come_and_go_the_velocity_criterion_is_where_the_design_fin
     where the design's own field (its velocity profile, solved at the half-angle) starts to vanish inside the
     hopper: funnel flow 0.05° above it, mass flow 0.05° below."""
     r = _pattern(24.5, 14.7, 40.0)
-    row = {c["criterion"]: c for c in r["criteria"]}["velocity"]
-    v = row["mass_flow_limit"]
-    assert v is not None and row["mass_flow_limit_reason"] is None
-    assert r["limit_spread"][0] <= v <= r["mass_flow_limit"]
+    row = next(c for c in r.criteria.criteria if c.name == "velocity")
+    v = row.value
+    assert v is not None and row.reason is None
+    assert r.criteria.spread[0] <= v <= r.mass_flow_limit
     above, below = _pattern(24.5, 14.7, v + 0.05), _pattern(24.5, 14.7, v - 0.05)
-    assert above["flow_pattern"] == "funnel" and "vanishes" in above["reason"]
-    assert below["flow_pattern"] == "mass" and "vanishes" not in below["reason"]
+    assert above.flow_pattern == "funnel" and "vanishes" in above.reason
+    assert below.flow_pattern == "mass" and "vanishes" not in (below.reason or "")
 
 
 @pytest.mark.parametrize("phi", [21.0, 22.0])

@@ -27,7 +27,7 @@ from hopper.defaults import GEOMETRY_M
 from hopper.errors import NoMassFlowLimit, NoRadialField, SolverFailure
 from hopper.stress import brent, kernels, outcomes
 from hopper.stress.equations import VELOCITY_POLE_DEG, wall_beta
-from hopper.stress.shooting import PLATEAU_X, Problem, Shooter, explore, find_root, make_problem
+from hopper.stress.shooting import PLATEAU_X, Problem, Shooter, explore, find_root, make_problem, problem_checked
 from hopper.validation import friction_pair, in_open_range
 
 #: the mass-flow limit is located to this accuracy in θ_w (rad, the width of the final bisection bracket)
@@ -342,8 +342,10 @@ def velocity_limit(phi: float, phi_w: float, geometry: str = "cone", tol: float 
 
 def field_psi_max(phi: float, phi_w: float, half_angle: float, geometry: str, rtol: float) -> float:
     """The largest ψ (deg) across the converged radial field at `half_angle` (deg), the RadialField.psi_max of
-    hopper.stress.radial.solve_radial_field, from the converged shot alone; NoRadialField where there is no field."""
-    p = make_problem(phi, phi_w, half_angle, geometry, rtol)
+    hopper.stress.radial.solve_radial_field, from the converged shot alone; NoRadialField where there is no field.
+    Its inputs are checked by the caller (velocity_limit: φ, φ_w and the geometry before its first probe, the
+    half-angles its own, inside 0.5°–89.9°), so no probe checks them again."""
+    p = problem_checked(phi, phi_w, half_angle, geometry, rtol)
     root, _ = find_root(Shooter(p), p)
     if root is None:
         raise NoRadialField(no_field_reason(phi, phi_w, half_angle, geometry))
