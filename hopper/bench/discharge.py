@@ -8,7 +8,7 @@ import time
 from dataclasses import asdict, dataclass
 
 from hopper import tables
-from hopper.bench import machine
+from hopper.bench import machine, measured_on
 from hopper.flow import discharge as flow
 from hopper.flow import measured
 from hopper.flow.correlations import NotApplicable
@@ -112,4 +112,29 @@ def format_markdown(result: DischargeBench) -> str:
             cells.append("—" if v is None else f"{v:.3f}" if b.model == "mcjs" or d is None else
                          f"{v:.3f} ({100 * d:+.0f}%)")
         lines.append(f"| {t:g}° | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def format_bench(result: DischargeBench) -> str:
+    """Text table of a DischargeBench (`hopper bench discharge`)."""
+    angles = result.half_angles_deg
+    head = " ".join(f"{'θ_w=' + format(t, 'g') + '°':>16}" for t in angles)
+    lines = [
+        f"{result.geometry}, phi = {result.phi_deg:g}°, phi_w = {result.phi_w_deg:g}°; "
+        f"V/sqrt(g D) and (difference from mcjs)",
+        f"{'model':<10} {'time/eval':>11} {head}",
+    ]
+    for b in result.models:
+        cells = []
+        for v, d in zip(b.values, b.difference_from_mcjs):
+            change = "  (no mcjs)" if d is None else f"({100 * d:+5.0f}%)"
+            cells.append(f"{'—':>16}" if v is None else f"{v:>7.4f} {change}".rjust(16))
+        line = f"{b.model:<10} {1e3 * b.time_per_evaluation:>8.3f} ms {' '.join(cells)}"
+        if b.score and b.score["rms_relative_error"] is not None:
+            line += (f"   vs points: RMS {100 * b.score['rms_relative_error']:.1f}%, "
+                     f"max {100 * b.score['max_relative_error']:.1f}%")
+        lines.append(line)
+    lines.append(f"mcjs design table: {result.table_cells} cells ({result.table_cells_with_values} with values) "
+                 f"in {result.table_time:.2f} s")
+    lines.append(measured_on(result.to_dict()))
     return "\n".join(lines)

@@ -6,6 +6,7 @@ import time
 import numpy as np
 
 from hopper import validation
+from hopper.bench import measured_on
 from hopper.flow.kinematic import MODEL, SCHEMES, SOLVERS, point_sink_cell_average, solve_kinematic
 
 BENCH_CASE = {"bin_width": 24.0, "height": 1.0, "b_coefficient": 1.0, "virtual_origin": 0.25}
@@ -63,7 +64,6 @@ def work_precision(geometry: str, cells: tuple[int, ...] = (50, 100, 200, 400),
 
 def format_markdown(result: dict) -> str:
     """The docs' convergence table: error at the top and observed order of the factorised march, per scheme."""
-    from hopper.bench import measured_on
 
     lines = ["| scheme | cells × steps | error (top) | order | median time |", "|---|---|---|---|---|"]
     for r in result["results"]:
@@ -73,4 +73,24 @@ def format_markdown(result: dict) -> str:
         lines.append(f"| {r['scheme']} | {r['cells']} × {r['steps']} | {r['error_top']:.1e} | {order} | "
                      f"{r['median_time'] * 1e3:.1f} ms |")
     lines += ["", measured_on(result)]
+    return "\n".join(lines)
+
+
+def format_bench(result: dict) -> str:
+    """The work-precision table of `work_precision` as text (`hopper bench kinematic`)."""
+    case = result["case"]
+    lines = [
+        f"Kinematic model work-precision ({result['geometry']}): error against the analytic point sink "
+        f"(docs/reference.md §7), lengths in m with B = 1 m: bin {case['bin_width']:g}, height {case['height']:g}, "
+        f"virtual origin {case['virtual_origin']:g} below the outlet; median of {result['repeats']} runs",
+        "error_top: max|v - v_exact|/max v_exact at the top; error_field: max over all heights; order: against half "
+        "the cells and half the steps",
+        f"{'scheme':>15} {'solver':>10} {'cells':>6} {'steps':>6} {'median_ms':>10} {'error_top':>10} "
+        f"{'error_field':>11} {'order':>6}",
+    ]
+    for r in result["results"]:
+        order = "" if r["order"] is None else f"{r['order']:.2f}"
+        lines.append(f"{r['scheme']:>15} {r['solver']:>10} {r['cells']:6d} {r['steps']:6d} "
+                     f"{r['median_time'] * 1e3:10.2f} {r['error_top']:10.2e} {r['error_field']:11.2e} {order:>6}")
+    lines.append(measured_on(result))
     return "\n".join(lines)

@@ -94,33 +94,6 @@ def discharge_evidence_command(summaries, output, markdown, points_out, as_json)
     emit({"evidence": rows}, as_json, table(rows) if markdown else to_csv(rows).rstrip("\n"))
 
 
-def format_bench(result) -> str:
-    """Text table of a DischargeBench."""
-    from hopper.bench import measured_on
-
-    angles = result.half_angles_deg
-    head = " ".join(f"{'θ_w=' + format(t, 'g') + '°':>16}" for t in angles)
-    lines = [
-        f"{result.geometry}, phi = {result.phi_deg:g}°, phi_w = {result.phi_w_deg:g}°; "
-        f"V/sqrt(g D) and (difference from mcjs)",
-        f"{'model':<10} {'time/eval':>11} {head}",
-    ]
-    for b in result.models:
-        cells = []
-        for v, d in zip(b.values, b.difference_from_mcjs):
-            change = "  (no mcjs)" if d is None else f"({100 * d:+5.0f}%)"
-            cells.append(f"{'—':>16}" if v is None else f"{v:>7.4f} {change}".rjust(16))
-        line = f"{b.model:<10} {1e3 * b.time_per_evaluation:>8.3f} ms {' '.join(cells)}"
-        if b.score and b.score["rms_relative_error"] is not None:
-            line += (f"   vs points: RMS {100 * b.score['rms_relative_error']:.1f}%, "
-                     f"max {100 * b.score['max_relative_error']:.1f}%")
-        lines.append(line)
-    lines.append(f"mcjs design table: {result.table_cells} cells ({result.table_cells_with_values} with values) "
-                 f"in {result.table_time:.2f} s")
-    lines.append(measured_on(result.to_dict()))
-    return "\n".join(lines)
-
-
 @bench.command("discharge")
 @opt.MATERIAL
 @click.option("--half-angle", "half_angles", type=float, multiple=True,
@@ -138,7 +111,7 @@ def bench_discharge_command(geometry, phi, phi_w, half_angles, outlet, particle_
                             table_half_angle, table_phi_w, markdown, as_json):
     """Time per evaluation of each discharge model, its difference from mcjs (and from --points), and the time of
     an mcjs design table (by default 40 half-angles × 25 wall friction angles = 1,000 cells)."""
-    from hopper.bench.discharge import format_markdown, run
+    from hopper.bench.discharge import format_bench, format_markdown, run
     from hopper.flow.measured import read_points
 
     result = run(geometry, phi, phi_w, half_angles or (10.0, 20.0, 30.0), outlet, particle_diameter,

@@ -39,60 +39,16 @@ def _solve(flow_rate: float | None, **options):
     return solve_kinematic(flow_rate=1.0 if flow_rate is None else flow_rate, **options)
 
 
-def _units(flow, normalised: bool) -> str:
-    if not normalised:
-        return "m/s"
-    return "1/m, v/Q" if flow.geometry == "wedge" else "1/m², v/Q"
-
-
-def _table(flow, rows: int, normalised: bool) -> str:
-    import numpy as np
-
-    d = flow.diagnostics
-    unit = _units(flow, normalised)
-    across = "x" if flow.geometry == "wedge" else "r"
-    inward = np.max(-flow.horizontal_velocity_m_s * np.sign(flow.x_m), axis=1)
-    q = "Q = 1 (velocities are v/Q)" if normalised else f"Q = {flow.flow_rate:g} {flow.flow_rate_unit}"
-    contact = (f"z = {flow.wall_contact_height_m:.4g} m" if flow.wall_contact_height_m is not None
-               else f"— ({flow.wall_contact_reason})")
-    error = ("not computed (the series would be too long)" if d.reference_error_top is None else
-             f"{d.reference_error_top:.2e} at the top, {d.reference_error_field:.2e} max over z ≥ 0.1 H")
-    lines = [
-        f"{flow.model}: {flow.geometry}, bin {flow.bin_width_m:g} m, outlet {flow.outlet_m:g} m, "
-        f"B = {flow.b_coefficient_m:g} m, {q}",
-        f"outlet condition {flow.source}" + (f" (virtual origin {flow.virtual_origin_m:.4g} m below the outlet)"
-                                             if flow.source == "point" else "")
-        + f"; {flow.scheme}, {flow.cells} cells x {flow.steps} steps ({d.outlet_cells:.3g} cells across the outlet)",
-        f"plug velocity far above the outlet: {flow.plug_velocity_m_s:.6g} {unit}",
-        f"flowing zone (v ≥ {flow.stagnant_fraction:g} v_centre) reaches the wall at {contact}",
-        "",
-        f"{'z_m':>8} {'v_centre':>12} {'v_wall':>12} {'v_wall/v_c':>10} {'stagnant_' + across + '_m':>14} "
-        f"{'max_inward_u':>12}",
-    ]
-    for i in np.unique(np.linspace(0, flow.steps, rows).round().astype(int)):
-        boundary = "wall" if flow.flowing_at_wall[i] else f"{flow.stagnant_boundary_m[i]:.4f}"
-        u = "-" if i == 0 and flow.source == "orifice" else f"{inward[i]:.4g}"  # the outlet's edge is a jump in v
-        lines.append(f"{flow.z_m[i]:8.4f} {flow.centre_velocity_m_s[i]:12.6g} {flow.wall_velocity_m_s[i]:12.6g} "
-                     f"{flow.wall_velocity_m_s[i] / flow.centre_velocity_m_s[i]:10.4f} {boundary:>14} {u:>12}")
-    lines += [
-        "",
-        f"velocities in {unit}; u = +B dv/d{across} points to the centre line (converging flow)",
-        f"accuracy: flux drift {d.flux_drift:.1e}, min v/max v {d.min_velocity_ratio:.1e}, error vs the exact "
-        f"series {error}",
-        f"time: solve {d.solve_seconds * 1e3:.1f} ms, reference {d.reference_seconds * 1e3:.1f} ms; "
-        "--json gives the fields",
-    ]
-    return "\n".join(lines)
-
-
 @main.command("kinematic")
 @_options
 @opt.rows(11, "heights in the table and in the JSON fields")
 @opt.JSON
 def kinematic(rows: int, as_json: bool, flow_rate: float | None, **options) -> None:
     """Funnel flow in a flat-bottomed bin by the kinematic model (Nedderman & Tüzün 1979), solved with FiPy."""
+    from hopper.flow.kinematic import format_kinematic
+
     flow = _solve(flow_rate, **options)
-    emit(flow.to_dict(levels=rows), as_json, _table(flow, rows, flow_rate is None),
+    emit(flow.to_dict(levels=rows), as_json, format_kinematic(flow, rows, flow_rate is None),
          plane=flow.geometry == "wedge", units=flow.units(flow_rate is None))
 
 
@@ -116,27 +72,6 @@ def kinematic_chart(output: str, as_json: bool, flow_rate: float | None, **optio
          f"{wrote(info)}: {flow.geometry}, {flow.cells} cells x {flow.steps} steps{contact}")
 
 
-def _bench_table(result: dict) -> str:
-    from hopper.bench import measured_on
-
-    case = result["case"]
-    lines = [
-        f"Kinematic model work-precision ({result['geometry']}): error against the analytic point sink "
-        f"(docs/reference.md §7), lengths in m with B = 1 m: bin {case['bin_width']:g}, height {case['height']:g}, "
-        f"virtual origin {case['virtual_origin']:g} below the outlet; median of {result['repeats']} runs",
-        "error_top: max|v - v_exact|/max v_exact at the top; error_field: max over all heights; order: against half "
-        "the cells and half the steps",
-        f"{'scheme':>15} {'solver':>10} {'cells':>6} {'steps':>6} {'median_ms':>10} {'error_top':>10} "
-        f"{'error_field':>11} {'order':>6}",
-    ]
-    for r in result["results"]:
-        order = "" if r["order"] is None else f"{r['order']:.2f}"
-        lines.append(f"{r['scheme']:>15} {r['solver']:>10} {r['cells']:6d} {r['steps']:6d} "
-                     f"{r['median_time'] * 1e3:10.2f} {r['error_top']:10.2e} {r['error_field']:11.2e} {order:>6}")
-    lines.append(measured_on(result))
-    return "\n".join(lines)
-
-
 @bench.command("kinematic")
 @opt.GEOMETRY
 @click.option("--cells", "cells", type=click.IntRange(4, 100000), multiple=True, default=(50, 100, 200, 400),
@@ -152,7 +87,7 @@ def bench_kinematic(geometry: str, cells: tuple[int, ...], steps: tuple[int, ...
                     repeats: int, markdown: bool, as_json: bool) -> None:
     """Work-precision table of the kinematic solver: error against the analytic point sink versus time."""
     from hopper.provenance import machine
-    from hopper.bench.kinematic import format_markdown, work_precision
+    from hopper.bench.kinematic import format_bench, format_markdown, work_precision
 
     result = {**work_precision(geometry, cells, steps, repeats=repeats, fipy_max_steps=fipy_max_steps), **machine()}
-    emit(result, as_json, format_markdown(result) if markdown else _bench_table(result))
+    emit(result, as_json, format_markdown(result) if markdown else format_bench(result))

@@ -567,3 +567,51 @@ def solve_kinematic(geometry: str, bin_width: float, outlet: float, height: floa
         streamline_fractions=fractions, streamlines_m=_streamlines(geo, v, flux, fractions),
         diagnostics=diagnostics,
     )
+
+
+def _velocity_unit(flow: KinematicFlow, normalised: bool) -> str:
+    """The unit of the velocities printed: m/s, or v/Q per m (wedge) or m² (cone) when Q = 1."""
+    if not normalised:
+        return "m/s"
+    return "1/m, v/Q" if flow.geometry == "wedge" else "1/m², v/Q"
+
+
+def format_kinematic(flow: KinematicFlow, rows: int, normalised: bool) -> str:
+    """The solution for people (`hopper kinematic`): the case, the plug velocity, where the flowing zone meets the
+    wall, a table of `rows` heights (centre and wall velocity, stagnant boundary, inward velocity) and the accuracy
+    and time; `normalised`: velocities as v/Q (Q = 1). --json gives the fields."""
+    d = flow.diagnostics
+    unit = _velocity_unit(flow, normalised)
+    across = "x" if flow.geometry == "wedge" else "r"
+    inward = np.max(-flow.horizontal_velocity_m_s * np.sign(flow.x_m), axis=1)
+    q = "Q = 1 (velocities are v/Q)" if normalised else f"Q = {flow.flow_rate:g} {flow.flow_rate_unit}"
+    contact = (f"z = {flow.wall_contact_height_m:.4g} m" if flow.wall_contact_height_m is not None
+               else f"— ({flow.wall_contact_reason})")
+    error = ("not computed (the series would be too long)" if d.reference_error_top is None else
+             f"{d.reference_error_top:.2e} at the top, {d.reference_error_field:.2e} max over z ≥ 0.1 H")
+    lines = [
+        f"{flow.model}: {flow.geometry}, bin {flow.bin_width_m:g} m, outlet {flow.outlet_m:g} m, "
+        f"B = {flow.b_coefficient_m:g} m, {q}",
+        f"outlet condition {flow.source}" + (f" (virtual origin {flow.virtual_origin_m:.4g} m below the outlet)"
+                                             if flow.source == "point" else "")
+        + f"; {flow.scheme}, {flow.cells} cells x {flow.steps} steps ({d.outlet_cells:.3g} cells across the outlet)",
+        f"plug velocity far above the outlet: {flow.plug_velocity_m_s:.6g} {unit}",
+        f"flowing zone (v ≥ {flow.stagnant_fraction:g} v_centre) reaches the wall at {contact}",
+        "",
+        f"{'z_m':>8} {'v_centre':>12} {'v_wall':>12} {'v_wall/v_c':>10} {'stagnant_' + across + '_m':>14} "
+        f"{'max_inward_u':>12}",
+    ]
+    for i in np.unique(np.linspace(0, flow.steps, rows).round().astype(int)):
+        boundary = "wall" if flow.flowing_at_wall[i] else f"{flow.stagnant_boundary_m[i]:.4f}"
+        u = "-" if i == 0 and flow.source == "orifice" else f"{inward[i]:.4g}"  # the outlet's edge is a jump in v
+        lines.append(f"{flow.z_m[i]:8.4f} {flow.centre_velocity_m_s[i]:12.6g} {flow.wall_velocity_m_s[i]:12.6g} "
+                     f"{flow.wall_velocity_m_s[i] / flow.centre_velocity_m_s[i]:10.4f} {boundary:>14} {u:>12}")
+    lines += [
+        "",
+        f"velocities in {unit}; u = +B dv/d{across} points to the centre line (converging flow)",
+        f"accuracy: flux drift {d.flux_drift:.1e}, min v/max v {d.min_velocity_ratio:.1e}, error vs the exact "
+        f"series {error}",
+        f"time: solve {d.solve_seconds * 1e3:.1f} ms, reference {d.reference_seconds * 1e3:.1f} ms; "
+        "--json gives the fields",
+    ]
+    return "\n".join(lines)
