@@ -8,6 +8,7 @@ source and its docs/reference.md tag; the [R] (recalled, unverified) ones are li
 import math
 
 from hopper.errors import NotApplicable
+from hopper.flow.elliptic import sqrt_cos_integral
 from hopper.flow.exit import dimensionless_from_centre_speed
 from hopper.flow.size import size_factor
 
@@ -80,10 +81,8 @@ def hourglass(m: int, phi: float, theta_w: float) -> float:
     lam = hourglass_speed_number(m, phi)
     if m == 1:
         shape = 2.0 / 3.0 * (1.0 - math.cos(theta_w) ** 1.5)
-    else:
-        from scipy.integrate import quad  # only the wedge needs it; imported here to keep start-up fast
-
-        shape = quad(lambda t: math.sqrt(math.cos(t)), 0.0, theta_w, epsabs=0.0, epsrel=1e-12)[0]
+    else:  # J = ∫₀^θw √cos θ dθ = 2 E(θ_w/2 | 2), by Carlson's R_F and R_D (hopper.flow.elliptic)
+        shape = sqrt_cos_integral(theta_w)
     return dimensionless_from_centre_speed(m, theta_w, lam, shape)
 
 
