@@ -8,7 +8,8 @@ from scipy.special import erfinv, jn_zeros
 
 from hopper import InvalidInput, __version__
 from hopper.units import annotate
-from hopper.flow.kinematic import point_sink_cell_average, point_sink_velocity, solve_kinematic, virtual_origin
+from hopper.flow.kinematic import (_Geometry, _series_terms, point_sink_cell_average, point_sink_velocity,
+                                   solve_kinematic, virtual_origin)
 
 # A wide bin in units of B: the point sink starts at z0 = 0.25 B below the outlet and spreads to sqrt(2 B z) ≈ 1.6 at
 # the top, so the walls at ±12 see v/v_centre ≈ e^−29 and the unbounded point-sink solution applies.
@@ -218,9 +219,19 @@ def test_any_valid_input_gives_a_finite_non_negative_conserving_field(geometry, 
                  "centre_velocity_m_s"):
         assert np.all(np.isfinite(getattr(flow, name))), name
     assert flow.diagnostics.min_velocity_ratio > -1e-12
-    # the march's round-off per step, plus that of summing the flux over the cells (found by hypothesis: 20 ε
-    # after one step of 80 cells)
-    assert flow.diagnostics.flux_drift < 10 * (roundoff_per_step(flow) * steps + np.finfo(float).eps * cells)
+    eps = np.finfo(float).eps
+    flux = flow.velocity_m_s @ _Geometry(geometry, width, cells).flux_weight / flow_rate
+    # the march conserves the flux it starts with: its round-off per step, plus that of summing the flux over the
+    # cells (found by hypothesis: 20 ε after one step of 80 cells)
+    march = 10 * (roundoff_per_step(flow) * steps + eps * cells)
+    assert np.max(np.abs(flux - flux[0])) < march
+    # the start, a point sink's series of n modes in the bin (or the orifice's exact averages), sums to Q to about
+    # n ε (found by hypothesis: 54 ε from 265 modes, 4 cells, a point source narrower than a cell)
+    z0 = virtual_origin(geometry, share * width, b_coeff) if source == "point" else 0.0
+    modes = _series_terms(_Geometry(geometry, width, cells), b_coeff, z0) if z0 > 0.0 else 0
+    start = 10 * eps * (modes + cells)
+    assert abs(flux[0] - 1.0) < start
+    assert flow.diagnostics.flux_drift < march + start
     assert np.all((flow.stagnant_boundary_m > 0) & (flow.stagnant_boundary_m <= flow.x_m.max() + width))
     assert np.all(np.diff(flow.streamlines_m, axis=0) >= -1e-12)  # streamlines ordered by their flux fraction
 
