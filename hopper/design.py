@@ -32,6 +32,7 @@ could not be found is "undetermined" for the steps after it, never an assumed ma
 """
 from __future__ import annotations
 
+import functools
 import math
 import time
 from dataclasses import dataclass, field, replace
@@ -319,6 +320,7 @@ def wall_loads(scene: DesignScene, pattern: str) -> WallLoads:
                          wall, "funnel flow: the hopper wall's passive stresses do not develop; Janssen's bin pressure")
     from hopper.stress.walls import wall_loads_checked
 
+    @functools.lru_cache(maxsize=None)  # a table's φ_w: at_load solves the loads at the angle it returns, used below again
     def loads(phi_w: float):
         return wall_loads_checked(m.phi, phi_w, h.half_angle, h.geometry, h.outlet, h.bin_width, h.bin_height,
                                   m.bulk_density, rows=101)
