@@ -239,9 +239,12 @@ def pair_force(kn, kt, an, bn, at, bt, mu, hertz, onset, fabs, rotate, meff, ref
     (fx, fy, fz, ftx, fty, ftz, sx, sy, sz, fn): the total force on i, its tangential part (for the torque), the
     new history and the normal force F_n (positive in compression; for the rolling cap).
     """
-    sm = math.sqrt(meff)
-    cn = an * meff + bn * sm
-    ct = at * meff + bt * sm
+    cn = an * meff
+    ct = at * meff
+    if bn != 0.0 or bt != 0.0:  # (a damping rate alone, C = m* γ_n, needs no √m*)
+        sm = math.sqrt(meff)
+        cn += bn * sm
+        ct += bt * sm
     if hertz != 0.0:
         h = math.sqrt(delta * reff)
         kn *= h

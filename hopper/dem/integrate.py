@@ -22,16 +22,19 @@ from hopper.dem.cells import (N_CELLS, PERIOD_Y, SHIFT_VX, _cell_index, bin_part
 from hopper.dem.contact import (AN, AR, ARM, AT, BN, BR, BT, FABS, HERTZ, KN, KR, KT, MU, MUR, ONSET, ROTATE,
                                 pair_force, rolling_torque)
 from hopper.dem.history import NO_ROW, carry_rows, grow, release, release_all
+from hopper.dem.ordering import cell_order, permute, renumber_touching
 from hopper.dem.walls import wall_distance, wall_reff
 
-# sim (float64): run constants
-DT, GX, GY, GZ, SKIN, OUTLET, REMOVE, AXIS, REINSERT, INSERT_EVERY, VIX, VIY, VIZ, HALF_STEP = range(14)
-SIM_SIZE = 14
+# sim (float64): run constants; SORT: steps between two renumberings of the particles in cell order (0: never;
+# hopper.dem.ordering)
+DT, GX, GY, GZ, SKIN, OUTLET, REMOVE, AXIS, REINSERT, INSERT_EVERY, VIX, VIY, VIZ, HALF_STEP, SORT = range(15)
+SIM_SIZE = 15
 # ins (float64): insertion region [radius, bottom, top, depth, 0, 0]: |x| < radius (2D), a disc (3D, depth 0) or
 # the box |x| < radius, |y| < depth/2 (3D slot hopper) at heights bottom..top, centred on the axis
-# cnt (int64): counters; PAIR_FREE, WALL_FREE: the free rows of the pair and wall history pools (hopper.dem.history)
-STEP, BUILDS, PENDING, LAST_INSERT, PSTEPS, FORCE_BUILD, NACTIVE, PAIR_FREE, WALL_FREE = range(9)
-CNT_SIZE = 9
+# cnt (int64): counters; PAIR_FREE, WALL_FREE: the free rows of the pair and wall history pools (hopper.dem.history);
+# NEXT_SORT: the step from which the next rebuild renumbers the particles
+STEP, BUILDS, PENDING, LAST_INSERT, PSTEPS, FORCE_BUILD, NACTIVE, PAIR_FREE, WALL_FREE, NEXT_SORT = range(10)
+CNT_SIZE = 10
 # tally (float64): outlet crossings (net downward) and removals
 CROSSED_MASS, CROSSED_COUNT, REMOVED_MASS, REMOVED_COUNT = range(4)
 TALLY_SIZE = 4
@@ -154,12 +157,25 @@ def _reinsert(g, x, v, w, rad, active, fresh, wslot, wph, wfree, walls, sim, ins
 
 
 @nb.njit(cache=True)
-def rebuild(g, x, v, w, x0, rad, active, fresh, nb_start, nb_j, nb_slot, ph, pfree, wmask, wslot, wph, wfree, walls,
-            sim, ins, cnt, rng):
-    """(Re-insert if asked, then) rebuild the neighbour list and carry the contacts' history rows over. Returns
-    the new (nb_start, nb_j, nb_slot)."""
+def rebuild(g, x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active, fresh, tag, nb_start, nb_j,
+            nb_slot, ph, pfree, wmask, wslot, wph, wfree, walls, sim, ins, cnt, rng):
+    """(Re-insert if asked, renumber the particles in cell order when due (hopper.dem.ordering), then) rebuild the
+    neighbour list and carry the contacts' history rows over. Returns the new (nb_start, nb_j, nb_slot)."""
     if sim[REINSERT] != 0.0 and cnt[PENDING] > 0:
         _reinsert(g, x, v, w, rad, active, fresh, wslot, wph, wfree, walls, sim, ins, cnt, rng)
+    if sim[SORT] > 0.0 and cnt[STEP] >= cnt[NEXT_SORT]:
+        perm = cell_order(g, x, active)
+        for a in (x, v, w, vp, wp, f, tq):
+            permute(a, perm)
+        for b in (rad, mass, inv_mass, inv_inertia):
+            permute(b, perm)
+        for c in (active, fresh):
+            permute(c, perm)
+        permute(tag, perm)
+        permute(wmask, perm)
+        permute(wslot, perm)
+        nb_start, nb_j, nb_slot = renumber_touching(perm, nb_start, nb_j, nb_slot, ph)
+        cnt[NEXT_SORT] = cnt[STEP] + int(sim[SORT])
     new_start, new_j, _, _ = build_neighbours(g, x, rad, active, sim[SKIN])
     new_slot, cnt[PAIR_FREE] = carry_rows(nb_start, nb_j, nb_slot, new_start, new_j, fresh, ph, pfree)
     fresh[:] = 0
@@ -229,6 +245,7 @@ def _pair_contacts(first, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph
     nfree = cnt[PAIR_FREE]
     half_overlap = 0.5 * pp[ARM]  # torque_arm "contact_point": lever R − δ/2
     need_reff = mur > 0.0
+    plain = mur == 0.0 and hertz == 0.0  # R* is needed only for rolling resistance and the Hertz spring
     images = periodic(g)
     shear_vx = g[SHIFT_VX]
     tally = virial.shape[0] > 0
@@ -294,7 +311,7 @@ def _pair_contacts(first, x, v, w, f, tq, rad, mass, nb_start, nb_j, nb_slot, ph
                 reff = ri * rj * (mi + mj) * inv
             else:
                 meff = mi * mj / (mi + mj)
-                reff = ri * rj / rs
+                reff = 0.0 if plain else ri * rj / rs
             # sum of the two particles' R ω, crossed with n: rolling part of the contact-point velocity
             sx = wxi + rj * w[j, 0]
             sy = wyi + rj * w[j, 1]
@@ -462,8 +479,8 @@ def drift(i, x, v, dt):
 
 
 @nb.njit(cache=True, fastmath=True)
-def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active, fresh, nb_start, nb_j, nb_slot,
-            ph, pfree, wmask, wslot, wph, wfree, walls, pp, pw, sim, g, ins, cnt, tally, rng, nsteps):
+def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active, fresh, tag, nb_start, nb_j,
+            nb_slot, ph, pfree, wmask, wslot, wph, wfree, walls, pp, pw, sim, g, ins, cnt, tally, rng, nsteps):
     """Advance up to `nsteps` velocity-Verlet steps, stopping after the first step that rebuilt the neighbour lists.
     Returns the (possibly rebuilt) neighbour arrays (nb_start, nb_j, nb_slot), the history pools (ph, pfree, wph,
     wfree: new arrays if one grew) and the number of steps done. Stopping there lets the caller drop
@@ -535,8 +552,9 @@ def advance(x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active
                 maxd2 = d2
         if (maxd2 > half_skin2 or cnt[FORCE_BUILD] != 0
                 or (reinsert and cnt[PENDING] > 0 and cnt[STEP] - cnt[LAST_INSERT] >= insert_every)):
-            nb_start, nb_j, nb_slot = rebuild(g, x, v, w, x0, rad, active, fresh, nb_start, nb_j, nb_slot, ph, pfree,
-                                              wmask, wslot, wph, wfree, walls, sim, ins, cnt, rng)
+            nb_start, nb_j, nb_slot = rebuild(g, x, v, w, vp, wp, f, tq, x0, rad, mass, inv_mass, inv_inertia, active,
+                                              fresh, tag, nb_start, nb_j, nb_slot, ph, pfree, wmask, wslot, wph,
+                                              wfree, walls, sim, ins, cnt, rng)
             rebuilt = True
         ph, pfree, wph, wfree = compute_forces(x, vp, wp, f, tq, rad, mass, active, nb_start, nb_j, nb_slot, ph, pfree,
                                                wmask, wslot, wph, wfree, walls, pp, pw, sim, g, cnt)

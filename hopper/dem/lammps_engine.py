@@ -105,6 +105,7 @@ class LammpsSystem(KernelState):
         self.n = len(t["rad"])
         fixed = {k: t[k] for k in ("rad", "mass", "inv_mass", "inv_inertia", "walls", "pp", "pw", "sim", "g", "ins")}
         fixed["walls"] = fixed["walls"].copy()
+        fixed["tag"] = np.arange(self.n, dtype=np.int64)  # the arrays are gathered in id order
         fixed["cnt"] = np.zeros(K.CNT_SIZE, np.int64)
         fixed["tally"] = np.zeros(K.TALLY_SIZE)
         self.arrays = _Arrays(self, fixed)

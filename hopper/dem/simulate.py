@@ -568,8 +568,10 @@ class Simulation:
 _VARIABLE = {"sys_nb_j": 0, "sys_nb_slot": 0, "sys_ph": 0, "sys_pfree": 0, "sys_wph": 0, "sys_wfree": 0,
              "meta_series": 1, "meta_epoch_keys": 0, "meta_epochs": 0}
 """Arrays whose length along this axis depends on the state (the others have the shapes of a fresh run)."""
-_CONSTANT = ("rad", "mass", "inv_mass", "inv_inertia", "pp", "pw", "sim", "g", "ins")
+_CONSTANT = ("pp", "pw", "sim", "g", "ins")
 """System arrays fixed by the scene: a checkpoint must hold exactly the values a fresh build computes."""
+_PER_PARTICLE_CONSTANT = ("rad", "mass", "inv_mass", "inv_inertia")
+"""Per-particle arrays fixed by the scene: a fresh build's values in the order of the checkpoint's ids (tag)."""
 
 
 def read_checkpoint(path: str) -> dict[str, np.ndarray]:
@@ -630,6 +632,12 @@ def _check_system(s: System, template: System, scene: Scene, where: str) -> None
         raise InvalidInput(f"{where}: dimension {s.dim}, the scene's is {scene.dim}")
     for key in _CONSTANT:
         if not np.array_equal(a[key], t[key]):
+            raise InvalidInput(f"{where}: {key} differs from the scene's")
+    tag = a["tag"]
+    if not np.array_equal(np.sort(tag), np.arange(len(t["tag"]))):
+        raise InvalidInput(f"{where}: the particle ids are not a numbering of the scene's particles")
+    for key in _PER_PARTICLE_CONSTANT:
+        if not np.array_equal(a[key], t[key][tag]):
             raise InvalidInput(f"{where}: {key} differs from the scene's")
     walls = a["walls"].copy()
     walls[scene.plug_index, 1] = 1.0

@@ -1,6 +1,7 @@
 """Particle snapshots as extended XYZ (one file per frame), which OVITO and ParaView open directly.
 
-Columns: species, position (3), velocity (3), angular velocity (3), radius, id. The comment line carries the
+Columns: species, position (3), velocity (3), angular velocity (3), radius, id (the particle's index at creation,
+which follows it when the kernels renumber the particles, hopper.dem.ordering). The comment line carries the
 time, the step and `pbc="F F F"` (no periodic boundaries), or for a box periodic along y (a 3D slot hopper's periodic
 depth) `pbc="F T F"` with the cell grid's box as Lattice and Origin."""
 from __future__ import annotations
@@ -27,8 +28,8 @@ def write_extxyz(path: str, system: System, time: float) -> None:
         pbc = (f'Lattice="{ext[0]:.8g} 0 0 0 {ext[1]:.8g} 0 0 0 {ext[2]:.8g}" '
                f'Origin="{lo[0]:.8g} {lo[1]:.8g} {lo[2]:.8g}" pbc="F T F"')
     lines = [str(len(sel)), f'Properties={props} Time={time:.9g} Step={system.step} {pbc}']
-    x, v, w, r = a["x"][sel], a["v"][sel], a["w"][sel], a["rad"][sel]
-    for k, i in enumerate(sel):
+    x, v, w, r, ids = a["x"][sel], a["v"][sel], a["w"][sel], a["rad"][sel], a["tag"][sel]
+    for k, i in enumerate(ids):
         lines.append(f"{species} {x[k, 0]:.8g} {x[k, 1]:.8g} {x[k, 2]:.8g} {v[k, 0]:.6g} {v[k, 1]:.6g} "
                      f"{v[k, 2]:.6g} {w[k, 0]:.6g} {w[k, 1]:.6g} {w[k, 2]:.6g} {r[k]:.8g} {i}")
     write_text(path, "\n".join(lines) + "\n", "snapshot")

@@ -10,6 +10,7 @@ from hopper.dem import integrate as K
 from hopper.dem.cells import grid
 from hopper.dem.history import NO_ROW, empty_pool, release_all, row_width
 from hopper.dem.contact import ContactLaw
+from hopper.dem.ordering import SORT_EVERY
 from hopper.dem.walls import Wall, pack
 from hopper.errors import InvalidInput
 from hopper.files import write_atomically
@@ -18,11 +19,12 @@ from hopper.files import write_atomically
 INERTIA_FACTOR = {3: 2.0 / 5.0, 2: 1.0 / 2.0}
 
 _ARRAYS = ("x", "v", "w", "vp", "wp", "f", "tq", "x0", "rad", "mass", "inv_mass", "inv_inertia", "active", "fresh",
-           "nb_start", "nb_j", "nb_slot", "ph", "pfree", "wmask", "wslot", "wph", "wfree", "walls", "pp", "pw", "sim",
+           "tag", "nb_start", "nb_j", "nb_slot", "ph", "pfree", "wmask", "wslot", "wph", "wfree", "walls", "pp", "pw", "sim",
            "g", "ins", "cnt", "tally", "rng")
 #: the arguments of K.rebuild
-_REBUILD = ("g", "x", "v", "w", "x0", "rad", "active", "fresh", "nb_start", "nb_j", "nb_slot", "ph", "pfree", "wmask",
-            "wslot", "wph", "wfree", "walls", "sim", "ins", "cnt", "rng")
+_REBUILD = ("g", "x", "v", "w", "vp", "wp", "f", "tq", "x0", "rad", "mass", "inv_mass", "inv_inertia", "active", "fresh",
+            "tag", "nb_start", "nb_j", "nb_slot", "ph", "pfree", "wmask", "wslot", "wph", "wfree", "walls", "sim", "ins",
+            "cnt", "rng")
 #: the arrays K.advance may replace (new lists at a rebuild, grown history pools), in the order it returns them
 _REPLACED = ("nb_start", "nb_j", "nb_slot", "ph", "pfree", "wph", "wfree")
 
@@ -50,6 +52,18 @@ class KernelState:
     @property
     def particle_steps(self) -> int:
         return int(self.arrays["cnt"][K.PSTEPS])
+
+    def index_of(self, ids) -> np.ndarray | int:
+        """The rows where the particles of id(s) `ids` (their indices at creation) are now (the rows move when the
+        particles are renumbered in cell order, hopper.dem.ordering)."""
+        rows = np.empty_like(self.arrays["tag"])
+        rows[self.arrays["tag"]] = np.arange(len(rows))
+        found = rows[ids]
+        return int(found) if np.ndim(found) == 0 else found
+
+    def by_id(self, name: str) -> np.ndarray:
+        """A copy of the per-particle array `name` with row k the particle of id k (the order of creation)."""
+        return self.arrays[name][np.argsort(self.arrays["tag"])]
 
     def in_play(self) -> np.ndarray:
         return self.arrays["active"] == 1
@@ -83,7 +97,7 @@ class System(KernelState):
                skin: float, outlet_level: float = -np.inf, remove_level: float = -np.inf, seed: int = 0,
                velocities: np.ndarray | None = None, reinsert_box: tuple | None = None,
                insert_velocity=(0.0, 0.0, 0.0), insert_every: int = 1000, refresh: bool = True,
-               half_step: bool = False, period_y: float = 0.0) -> "System":
+               half_step: bool = False, period_y: float = 0.0, sort_every: int = SORT_EVERY) -> "System":
         """A system at rest (or with `velocities`), its forces computed and its neighbour list built (unless
         `refresh` is False: then only the arrays, as a template to check a checkpoint against).
 
@@ -92,7 +106,10 @@ class System(KernelState):
         and bottom < height < top, moving at insert_velocity.
         half_step: the dashpots and histories see the half-step velocity (LAMMPS) instead of the prediction.
         period_y > 0: the box is periodic along y with that period (box_lo[1] = −period_y/2, box_hi[1] = period_y/2;
-        hopper.dem.cells.grid)."""
+        hopper.dem.cells.grid).
+        sort_every: the particles are renumbered in cell order at the first rebuild from step sort_every on, and
+        so on every sort_every steps (hopper.dem.ordering; 0: never): the arrays' row i is then the particle whose
+        id is tag[i] (its index in `positions`; `index_of`), which it is until the first renumbering."""
         n = len(radii)
         if len(walls) > 63:
             raise InvalidInput("walls: at most 63 walls (the kernels keep a particle's nearby walls in a 64-bit mask)")
@@ -115,6 +132,9 @@ class System(KernelState):
         sim[K.INSERT_EVERY] = insert_every
         sim[K.VIX:K.VIZ + 1] = insert_velocity
         sim[K.HALF_STEP] = 1.0 if half_step else 0.0
+        if sort_every < 0:
+            raise InvalidInput(f"sort_every must not be negative, got {sort_every}")
+        sim[K.SORT] = sort_every
         ins = np.zeros(6)
         if reinsert_box is not None:
             ins[:len(reinsert_box)] = reinsert_box
@@ -130,11 +150,12 @@ class System(KernelState):
         cnt[K.FORCE_BUILD] = 1
         cnt[K.PAIR_FREE] = len(pfree)
         cnt[K.WALL_FREE] = len(wfree)
+        cnt[K.NEXT_SORT] = sort_every
         arrays = dict(
             x=x, v=v, w=np.zeros((n, 3)), vp=v.copy(), wp=np.zeros((n, 3)), f=np.zeros((n, 3)), tq=np.zeros((n, 3)),
             x0=x.copy(), rad=rad,
             mass=mass, inv_mass=1.0 / mass, inv_inertia=1.0 / (alpha * mass * rad**2),
-            active=np.ones(n, np.int8), fresh=np.zeros(n, np.int8),
+            active=np.ones(n, np.int8), fresh=np.zeros(n, np.int8), tag=np.arange(n, dtype=np.int64),
             nb_start=np.zeros(n + 1, np.int64), nb_j=np.zeros(0, np.int32), nb_slot=np.zeros(0, np.int32),
             ph=ph, pfree=pfree, wmask=np.zeros(n, np.int64),
             wslot=np.full((n, packed_walls.shape[0]), NO_ROW, np.int32), wph=wph, wfree=wfree, walls=packed_walls,

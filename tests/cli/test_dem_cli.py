@@ -354,6 +354,8 @@ def _damaged(name: str, arrays: dict, tmp_path) -> str:
             "another scene": lambda: a.update(meta_scene=np.array(str(a["meta_scene"]).replace("150", "151"))),
             "neighbour index out of range": lambda: a.update(sys_nb_j=a["sys_nb_j"] + 10**6),
             "other radii": lambda: a.update(sys_rad=a["sys_rad"] * 1.001),
+            "ids repeated": lambda: a.update(sys_tag=np.where(a["sys_tag"] == 1, 0, a["sys_tag"])),
+            "ids moved off their particles": lambda: a.update(sys_tag=np.roll(a["sys_tag"], 1)),
             "plug back in mid-discharge": lambda: a.update(sys_walls=np.where(
                 np.arange(a["sys_walls"].size).reshape(a["sys_walls"].shape) % 8 == 1, 1.0, a["sys_walls"])),
             "active flag 7": lambda: a.update(sys_active=np.full_like(a["sys_active"], 7)),
@@ -370,7 +372,8 @@ def _damaged(name: str, arrays: dict, tmp_path) -> str:
 
 DAMAGE = ["empty file", "truncated", "corrupt bytes", "random bytes", "bare .npy", "object array", "other keys",
           "missing array", "misshapen array", "float32 positions", "int32 counters", "NaN velocity", "another phase",
-          "another scene", "neighbour index out of range", "other radii", "plug back in mid-discharge",
+          "another scene", "neighbour index out of range", "other radii", "ids repeated",
+          "ids moved off their particles", "plug back in mid-discharge",
           "active flag 7", "history row out of range", "history row shared", "free history row not zero"]
 
 

@@ -55,9 +55,11 @@ def scene_with(base: dict, contact: dict | None = None, run: dict | None = None,
     return d
 
 
-def lammps_instance(scene, x, v, w, tmp):
-    """LAMMPS with the scene's deck (lammps_deck) and the particles at x with velocities v, w."""
-    s = System.create(positions=x, velocities=v, refresh=False, **scene.system_args())
+def lammps_instance(scene, x, v, w, tmp, system=None):
+    """LAMMPS with the scene's deck (lammps_deck) and the particles at x with velocities v, w: the scene's particles
+    in the order of creation, or `system`'s in its rows (its radii and masses; the rows move when hopper renumbers
+    its particles, hopper.dem.ordering)."""
+    s = system or System.create(positions=x, velocities=v, refresh=False, **scene.system_args())
     lo, hi = lammps_deck.box(scene)
     lammps_deck.write_data(os.path.join(tmp, "t.data"), scene, x, v, w, s.rad, s.mass, lo, hi)
     L = new_lammps()
@@ -124,7 +126,7 @@ def test_frozen_state_forces_agree_term_by_term(base, tmp_path):
                 v[:, 2] = 0.0
                 w[:, :2] = 0.0
         fh, th = hopper_forces(s, v, w)
-        L = lammps_instance(sim.scene, s.x, v, w, str(tmp_path))
+        L = lammps_instance(sim.scene, s.x, v, w, str(tmp_path), s)
         L.command("run 0")
         fl, tl = gathered(L, "f", len(s.rad)), gathered(L, "torque", len(s.rad))
         L.close()
@@ -144,7 +146,7 @@ def test_trajectories_agree_to_round_off_with_lammps_conventions(base, mu_r, ste
     d = scene_with(base, {"rolling_friction": mu_r, **LAMMPS_CONVENTIONS}, {"dashpot_velocity": "half_step"})
     sim = settled(d, 5000)
     s = sim.system
-    x = s.x.copy()
+    x = s.by_id("x")  # the settled particles in the scene's order (hopper renumbers them, hopper.dem.ordering)
     zero = np.zeros_like(x)
     mine = System.create(positions=x, **sim.scene.system_args())
     L = lammps_instance(sim.scene, x, zero, zero, str(tmp_path))
@@ -152,8 +154,8 @@ def test_trajectories_agree_to_round_off_with_lammps_conventions(base, mu_r, ste
     mine.advance(steps)
     xl, vl = gathered(L, "x", len(x)), gathered(L, "v", len(x))
     L.close()
-    assert np.abs(xl - mine.x).max() < 1e-9
-    assert np.abs(vl - mine.v).max() < 1e-8 * np.abs(mine.v).max()
+    assert np.abs(xl - mine.by_id("x")).max() < 1e-9
+    assert np.abs(vl - mine.by_id("v")).max() < 1e-8 * np.abs(mine.v).max()
     assert np.abs(mine.v).max() > 0.05  # the fill was moving: contacts were made and broken
 
 
@@ -247,7 +249,7 @@ def test_a_state_goes_to_lammps_and_comes_back_unchanged(tmp_path):
     s = sim.system
     rng = np.random.default_rng(1)
     w = rng.standard_normal(s.x.shape)
-    L = lammps_instance(sim.scene, s.x, s.v, w, str(tmp_path))
+    L = lammps_instance(sim.scene, s.x, s.v, w, str(tmp_path), s)
     L.command(lammps_deck.dump_command(str(tmp_path / "state.dump")))
     L.close()
     back = lammps_deck.read_dump(str(tmp_path / "state.dump"), len(s.rad))
