@@ -429,9 +429,13 @@ def format_repose(d: dict, markdown: bool) -> str:
                      + [note])
 
 
-def format_bench(d: dict) -> str:
+def format_bench(d: dict, markdown: bool = False) -> str:
+    """The throughput table: text, or (markdown) the docs' table with the ratios' range over the repetitions."""
     def m(x: float) -> str:
         return f"{x / 1e6:7.2f} M"
+
+    if markdown:
+        return _bench_markdown(d)
 
     def rate(side: str) -> str:
         r = d[side]
@@ -454,3 +458,30 @@ def format_bench(d: dict) -> str:
         f"{m(lm['discharge_cpu_particle_steps_per_second'])}   {d['discharge_cpu_ratio']:.2f}",
         f"discharge rate (second half, per unit time): hopper {rate('hopper')}, LAMMPS {rate('lammps')}",
     ])
+
+
+def _bench_markdown(d: dict) -> str:
+    h, lm = d["hopper"], d["lammps"]
+
+    def ratio(key: str) -> str:
+        values = [run[key] for run in d["runs"]]
+        spread = f" (range {min(values):.2f}–{max(values):.2f})" if len(values) > 1 else ""
+        return f"{d[key]:.2f}{spread}"
+
+    rows = [("settling", "settle_particle_steps_per_second", "settle_ratio"),
+            ("discharging", "discharge_particle_steps_per_second", "discharge_ratio"),
+            ("discharging, CPU time", "discharge_cpu_particle_steps_per_second", "discharge_cpu_ratio")]
+    lines = ["| particle-steps/s | hopper | LAMMPS | ratio |", "|---|---|---|---|"]
+    lines += [f"| {name} | {h[q] / 1e6:.2f} M | {lm[q] / 1e6:.2f} M | {ratio(r)} |" for name, q, r in rows]
+
+    def rate(r: dict) -> str:
+        if r["particle_discharge_rate"] is None:
+            return f"n/a ({r['reason']})"
+        return f"{r['particle_discharge_rate']:.3g} ± {r['particle_discharge_rate_error']:.2g}"
+
+    return "\n".join(lines + [
+        "", f"{d['particles']} spheres, {d['settle_steps']} settling + {d['discharge_steps']} discharging steps, "
+        f"medians of {d['repeats']} runs, hopper then LAMMPS each time, one core each"
+        + (f", rolling resistance μ_r = {d['rolling_friction']:g}" if d["rolling_friction"] else "")
+        + f"; discharge rate (particles per unit time, second half, last run): hopper {rate(h)}, LAMMPS {rate(lm)}.",
+        f"Measured on {d['machine']}, {d['date']}."])

@@ -197,7 +197,7 @@ def dem_run(ctx: click.Context, scene_file: str, as_json: bool, dump_dir: str | 
 @click.option("--repose", is_flag=True,
               help="instead of the throughput: the angle of repose of poured piles against μ_r (800 discs, "
                    "three fills each)")
-@click.option("--markdown", is_flag=True, help="print the docs' table (with --seeds, --memory, --repose)")
+@click.option("--markdown", is_flag=True, help="print the docs' table")
 @options.repeats(1)
 def bench_dem(as_json: bool, particles: int, settle_steps: int, discharge_steps: int | None, outlet_radius: float,
               rolling_friction: float, seeds: int | None, classic_walls: bool, scene_file: str | None, ranks: int,
@@ -220,8 +220,6 @@ def bench_dem(as_json: bool, particles: int, settle_steps: int, discharge_steps:
         raise InvalidInput("--classic-walls goes with --seeds on the yardstick, --np with --scene")
     if lammps_conventions and scene_file is None:
         raise InvalidInput("--lammps-conventions goes with --scene")
-    if markdown and not modes:
-        raise InvalidInput("--markdown goes with --seeds, --memory or --repose")
     plane, units = False, None
     if memory:
         data = bench_module.run_memory(progress=say)
@@ -245,7 +243,7 @@ def bench_dem(as_json: bool, particles: int, settle_steps: int, discharge_steps:
     else:
         data = bench_module.run_bench(particles, settle_steps, discharge_steps or 30000, outlet_radius, repeats,
                                       progress=say, rolling_friction=rolling_friction)
-        text = bench_module.format_bench(data)
+        text = bench_module.format_bench(data, markdown)
     emit(data, as_json, text, plane=plane, units=units)
 
 

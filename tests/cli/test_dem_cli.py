@@ -771,10 +771,28 @@ def test_bench_seeds_agreement_and_markdown(monkeypatch, user_error):
     table = run("bench", "dem", "--seeds", "2", "--markdown").stdout
     assert table.startswith("| seed | hopper | LAMMPS |") and "combined standard errors" in table
     user_error(run("bench", "dem", "--seeds", "3", "--memory"), "--seeds and --memory: one of them at a time")
-    user_error(run("bench", "dem", "--markdown"), "--markdown goes with")
     user_error(run("bench", "dem", "--scene", "x.toml"), "--scene goes with --seeds")
     user_error(run("bench", "dem", "--seeds", "1"), "--seeds")
     user_error(run("bench", "dem", "--seeds", "3", "--lammps-conventions"), "--lammps-conventions goes with --scene")
+
+
+def test_bench_throughput_markdown_gives_medians_and_the_ratios_range(monkeypatch):
+    """`hopper bench dem --repeats 3 --markdown`: the docs' table of the median throughputs, the median ratio and
+    its range over the repetitions, with machine and date. The sides are replaced by fixed numbers (the benchmark
+    itself is not a test): hopper 10, 20, 30 M against LAMMPS 10 M, ratios 1, 2, 3."""
+    import itertools
+
+    import hopper.bench.dem as bench
+    keys = ("settle_particle_steps_per_second", "discharge_particle_steps_per_second",
+            "settle_cpu_particle_steps_per_second", "discharge_cpu_particle_steps_per_second")
+    rate = {"particle_discharge_rate": 40.0, "particle_discharge_rate_error": 1.0, "reason": "fixed"}
+    hop = itertools.cycle([10e6, 20e6, 30e6])
+    monkeypatch.setattr(bench, "available", lambda: True)
+    monkeypatch.setattr(bench, "run_hopper", lambda *a, **k: {**dict.fromkeys(keys, next(hop)), **rate})
+    monkeypatch.setattr(bench, "run_lammps_side", lambda *a, **k: {**dict.fromkeys(keys, 10e6), **rate})
+    table = run("bench", "dem", "--repeats", "3", "--markdown").stdout
+    assert "| discharging | 20.00 M | 10.00 M | 2.00 (range 1.00–3.00) |" in table
+    assert "medians of 3 runs" in table and "Measured on " in table
 
 
 def test_lammps_conventions_reach_pairs_walls_and_the_integrator():
