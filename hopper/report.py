@@ -60,6 +60,28 @@ def _image_folder(path: str) -> str:
     return str(p.with_name(p.stem + "_files"))
 
 
+#: the mass-flow chart's samples of φ_w besides the design's own (`mass_flow_wall_angles`)
+MASS_FLOW_SAMPLES = 5
+
+
+def mass_flow_wall_angles(phi: float, wall_angle: float):
+    """The wall friction angles (deg) at which the report's mass-flow chart finds the limit: MASS_FLOW_SAMPLES from
+    0 to top = min(0.9 φ, 40°) at top · sin(π k / (2 (n − 1))), closer together towards the top, where the boundary
+    bends (the limit falls ever faster as φ_w approaches φ), and the design's own φ_w, whose limit the design has
+    already found.
+
+    Drawn through these, the boundary lies closer to the true curve (a polyline through 49 limits) than through the
+    7 evenly spaced angles the chart had, for fewer new limits (5, not 6, for the default design, whose φ_w = 15° was
+    one of the 7). Measured (2026-12-21, φ = 25°, 27°, 32°, 40°, the design's φ_w anywhere on a 25-point grid): at most
+    0.62, 1.15, 1.41, 1.39 px off at the report's 80 dpi, against 0.71, 1.31, 1.67, 1.61 px for the 7."""
+    import numpy as np
+
+    top = min(0.9 * phi, 40.0)
+    angles = top * np.sin(np.linspace(0.0, 0.5 * np.pi, MASS_FLOW_SAMPLES))
+    angles[-1] = top  # sin(π/2) is 1 to round-off only
+    return np.unique(np.append(angles, wall_angle)) if 0.0 < wall_angle < top else angles
+
+
 def _figures(design) -> list[tuple[str, str, object]]:
     """(key, caption, Figure) of the report's charts; a chart that does not apply is left out."""
     import numpy as np
@@ -75,8 +97,7 @@ def _figures(design) -> list[tuple[str, str, object]]:
         if h.geometry == "cone":
             from hopper.charts.boundary import boundary_chart
 
-            top = min(0.9 * m.phi, 40.0)
-            fig = boundary_chart((m.phi,), np.linspace(0.0, top, 7), "cone")
+            fig = boundary_chart((m.phi,), mass_flow_wall_angles(m.phi, m.wall_angle), "cone")
             caption = "Mass-flow boundary (radial field, Arnold–McLean dashed) with this design marked"
         else:
             from hopper.charts.design import design_chart
@@ -114,12 +135,18 @@ def _figures(design) -> list[tuple[str, str, object]]:
     return figures
 
 
+#: zlib's level for the report's PNGs: the same pixels as PIL's default (zlib's 6), encoded in 27 ms instead of 40 ms
+#: for the default design's four charts (3.7–9.1 ms a chart instead of 6.5–12.7 ms), 1.5 % more bytes (155 kB
+#: instead of 153 kB); measured 2026-12-21, five encodings each
+PNG_COMPRESS_LEVEL = 1
+
+
 def _png(figure) -> bytes:
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     FigureCanvasAgg(figure)
     buffer = io.BytesIO()
-    figure.savefig(buffer, format="png", dpi=80)
+    figure.savefig(buffer, format="png", dpi=80, pil_kwargs={"compress_level": PNG_COMPRESS_LEVEL})
     return buffer.getvalue()
 
 

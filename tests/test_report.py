@@ -180,3 +180,39 @@ def test_the_mass_flow_chart_legend_covers_none_of_the_chart(tmp_path):
     box = legends[0].get_window_extent(renderer)
     label = next(t for t in ax.texts if t.get_text() == "FUNNEL FLOW").get_window_extent(renderer)
     assert not box.overlaps(label) and not box.overlaps(ax.get_window_extent(renderer))
+
+
+@pytest.mark.parametrize("phi", [32.0, 40.0])
+@pytest.mark.parametrize("frac", [0.1, 0.37, 0.62, 0.85])
+def test_the_mass_flow_chart_samples_follow_the_boundary_closer_than_seven_even_ones(phi, frac):
+    """The report's mass-flow boundary, drawn through `mass_flow_wall_angles` (five angles closer together where it
+    bends, and the design's own φ_w), lies closer to the boundary through 49 limits than one through 7 evenly
+    spaced angles, and passes through the design's φ_w (φ ≥ 30°: the limits come from the cheap descent search)."""
+    from hopper.report import mass_flow_wall_angles
+    from hopper.stress.limits import critical_half_angle
+
+    top = min(0.9 * phi, 40.0)
+    dense = np.linspace(0.0, top, 49)
+    truth = np.array([critical_half_angle(phi, float(w)) for w in dense])
+
+    def off(angles):
+        limits = np.array([critical_half_angle(phi, float(w)) for w in angles])
+        return np.max(np.abs(np.interp(dense, angles, limits) - truth))
+
+    angles = mass_flow_wall_angles(phi, frac * phi)
+    assert angles[0] == 0.0 and angles[-1] == top and np.any(angles == frac * phi)
+    assert np.all(np.diff(angles) > 0)
+    assert off(angles) < off(np.linspace(0.0, top, 7))
+
+
+def test_the_mass_flow_chart_of_the_default_design_finds_five_new_limits():
+    """Speed (issue 22): the chart reuses the limit the design found at its φ_w and finds five more, not six (the
+    seven evenly spaced angles it had); each costs 0.04–0.08 s at φ = 25°, where the bisection finds them."""
+    from hopper import report
+    from hopper.stress import limits
+
+    limits.existence_limit.cache_clear()
+    design = run_design(default_scene())
+    before = limits._existence_limit.cache_info().misses
+    report._figures(design)
+    assert limits._existence_limit.cache_info().misses - before == 5
