@@ -14,8 +14,9 @@ def run() -> None:
 
     When the command ends (returning, or exiting with its status), its objects are frozen out of the cyclic garbage
     collector (gc.freeze), since the process is about to end: the interpreter's collections at exit would otherwise
-    traverse them all once more, about 0.2 s of `hopper design --report` (90,000 objects, most of them
-    matplotlib's). Everything is still released; files are closed by the command that writes them."""
+    traverse them all once more: 0.36 s of `hopper design --report` (90,000 objects, most of them matplotlib's;
+    2.25 s → 1.89 s, medians of six alternating runs with and without, 2026-12-21), 0.04–0.08 s of `hopper --help`.
+    Everything is still released, and files are closed by the command that writes them."""
     try:
         main()
     finally:
