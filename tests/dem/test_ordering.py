@@ -138,3 +138,18 @@ def test_a_negative_interval_is_refused():
     sc = scene_from_dict(CONE)
     with pytest.raises(InvalidInput, match="sort_every"):
         System.create(positions=np.zeros((sc.count, 3)), refresh=False, sort_every=-1, **sc.system_args())
+
+
+def test_a_snapshot_names_each_particle_by_its_id_after_a_renumbering(tmp_path):
+    """The extended XYZ ids are the particles' indices at creation: after a renumbering each id still carries the
+    radius the scene gave that particle (the radii are polydisperse) and the position `by_id` gives it."""
+    from hopper.dem.snapshot import read_extxyz, write_extxyz
+    s = copy_of(poured(POURED), True)
+    s.refresh()
+    assert not np.array_equal(s.arrays["tag"], np.arange(len(s.arrays["tag"])))
+    path = str(tmp_path / "frame.xyz")
+    write_extxyz(path, s, 0.0)
+    frame = read_extxyz(path)
+    radii = scene_from_dict(CONE).radii()
+    assert np.allclose(frame["radius"], radii[frame["id"]], rtol=1e-7, atol=0)  # written to 8 digits
+    assert np.allclose(frame["x"], s.by_id("x")[frame["id"]], rtol=1e-7, atol=1e-7)
