@@ -436,13 +436,6 @@ def format_bench(d: dict, markdown: bool = False) -> str:
 
     if markdown:
         return _bench_markdown(d)
-
-    def rate(side: str) -> str:
-        r = d[side]
-        if r["particle_discharge_rate"] is None:
-            return f"n/a ({r['reason']})"
-        return f"{r['particle_discharge_rate']:.3g} ± {r['particle_discharge_rate_error']:.2g}"
-
     h, lm = d["hopper"], d["lammps"]
     return "\n".join([
         f"{d['deck']}: {d['particles']} spheres, {d['settle_steps']} settle + {d['discharge_steps']} discharge "
@@ -456,8 +449,15 @@ def format_bench(d: dict, markdown: bool = False) -> str:
         f"{m(lm['discharge_particle_steps_per_second'])}   {d['discharge_ratio']:.2f}",
         f"  discharging (CPU)   {m(h['discharge_cpu_particle_steps_per_second'])}  "
         f"{m(lm['discharge_cpu_particle_steps_per_second'])}   {d['discharge_cpu_ratio']:.2f}",
-        f"discharge rate (second half, per unit time): hopper {rate('hopper')}, LAMMPS {rate('lammps')}",
+        f"discharge rate (second half, per unit time): hopper {_rate_text(h)}, LAMMPS {_rate_text(lm)}",
     ])
+
+
+def _rate_text(side: dict) -> str:
+    """One engine's discharge rate with its error, or why it has none."""
+    if side["particle_discharge_rate"] is None:
+        return f"n/a ({side['reason']})"
+    return f"{side['particle_discharge_rate']:.3g} ± {side['particle_discharge_rate_error']:.2g}"
 
 
 def _bench_markdown(d: dict) -> str:
@@ -474,14 +474,9 @@ def _bench_markdown(d: dict) -> str:
     lines = ["| particle-steps/s | hopper | LAMMPS | ratio |", "|---|---|---|---|"]
     lines += [f"| {name} | {h[q] / 1e6:.2f} M | {lm[q] / 1e6:.2f} M | {ratio(r)} |" for name, q, r in rows]
 
-    def rate(r: dict) -> str:
-        if r["particle_discharge_rate"] is None:
-            return f"n/a ({r['reason']})"
-        return f"{r['particle_discharge_rate']:.3g} ± {r['particle_discharge_rate_error']:.2g}"
-
     return "\n".join(lines + [
         "", f"{d['particles']} spheres, {d['settle_steps']} settling + {d['discharge_steps']} discharging steps, "
         f"medians of {d['repeats']} runs, hopper then LAMMPS each time, one core each"
         + (f", rolling resistance μ_r = {d['rolling_friction']:g}" if d["rolling_friction"] else "")
-        + f"; discharge rate (particles per unit time, second half, last run): hopper {rate(h)}, LAMMPS {rate(lm)}.",
+        + f"; discharge rate (particles per unit time, second half, last run): hopper {_rate_text(h)}, LAMMPS {_rate_text(lm)}.",
         f"Measured on {d['machine']}, {d['date']}."])

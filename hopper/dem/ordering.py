@@ -42,7 +42,7 @@ def cell_order(g, x, active) -> np.ndarray:
 @nb.njit(cache=True)
 def permute(a, perm) -> None:
     """Rows of `a` (1-D or 2-D) renumbered in place: a[new] = a_old[perm[new]]."""
-    a[:] = a[perm].copy()
+    a[:] = a[perm]  # advanced indexing makes a copy, so the rows do not overwrite each other
 
 
 @nb.njit(cache=True)

@@ -63,7 +63,7 @@ class KernelState:
 
     def by_id(self, name: str) -> np.ndarray:
         """A copy of the per-particle array `name` with row k the particle of id k (the order of creation)."""
-        return self.arrays[name][np.argsort(self.arrays["tag"])]
+        return self.arrays[name][self.index_of(np.arange(len(self.arrays["tag"])))]
 
     def in_play(self) -> np.ndarray:
         return self.arrays["active"] == 1
