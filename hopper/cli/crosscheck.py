@@ -9,6 +9,7 @@ import click
 from hopper.cli import options
 from hopper.cli.app import bench, emit, interrupted, main
 from hopper.crosscheck.engines import ENGINES, LAMMPS_ABOVE, choose
+from hopper.errors import InvalidInput
 
 
 @main.command("crosscheck")
@@ -20,6 +21,10 @@ from hopper.crosscheck.engines import ENGINES, LAMMPS_ABOVE, choose
               help="sweep the outlet size instead, at each half-angle: outlet diameters (slot widths) in particle "
                    "diameters, at least 3, e.g. 6,8,12,16,24; converging and fill heights kept in outlet diameters, "
                    "and Beverloo's C and k fitted per half-angle [-]")
+@click.option("--max-overlap", "max_overlap", type=float, default=None, metavar="FRACTION",
+              help="with --outlets: where an outlet's deeper fill would press the contacts together by this fraction "
+                   "of the smallest diameter or more, stiffen its contacts just enough (default: the most a DEM scene "
+                   "accepts) [-]")
 @click.option("--jobs", type=int, default=None,
               help="DEM runs in parallel processes (default: the number of cores) [-]")
 @click.option("--quick", is_flag=True,
@@ -43,8 +48,8 @@ from hopper.crosscheck.engines import ENGINES, LAMMPS_ABOVE, choose
               help="use this calibration (the JSON of `hopper dem calibrate --json`) instead of calibrating")
 @click.option("--markdown", is_flag=True, help="print the points as the docs' table")
 @options.JSON
-def crosscheck(scene_file: str, half_angles: str, outlets: str | None, jobs: int | None, quick: bool,
-               seeds: int | None, scheduler: str | None, engine: str, ranks: int, lammps_above: int, output: str,
+def crosscheck(scene_file: str, half_angles: str, outlets: str | None, max_overlap: float | None, jobs: int | None,
+               quick: bool, seeds: int | None, scheduler: str | None, engine: str, ranks: int, lammps_above: int, output: str,
                calibration_file: str | None, markdown: bool, as_json: bool) -> None:
     """Theory meets DEM: calibrate the material of SCENE_FILE (φ, φ_w), run the DEM at each half-angle (the same
     outlet and fill height) and compare the flow pattern and the discharge with the radial stress field.
@@ -61,6 +66,8 @@ def crosscheck(scene_file: str, half_angles: str, outlets: str | None, jobs: int
 
     angles = parse_list("--half-angles", half_angles)
     ratios = None if outlets is None else parse_list("--outlets", outlets)
+    if max_overlap is not None and ratios is None:
+        raise InvalidInput("--max-overlap: only with --outlets (a sweep over the half-angle keeps the fill height)")
     shown = progress.SweepProgress(as_json)
     engines = choose(engine, ranks, lammps_above, shown.say)
     if jobs is None:  # a LAMMPS point takes --np cores
@@ -70,7 +77,8 @@ def crosscheck(scene_file: str, half_angles: str, outlets: str | None, jobs: int
                   on_point=shown.point, seeds=seeds, scheduler=scheduler, engines=engines)
     try:
         summary = (run_sweep(scene_file, angles, output, charts=save_sweep_charts, **common) if ratios is None
-                   else run_outlet_sweep(scene_file, angles, ratios, output, charts=save_outlet_charts, **common))
+                   else run_outlet_sweep(scene_file, angles, ratios, output, charts=save_outlet_charts,
+                                         max_overlap=max_overlap, **common))
     except KeyboardInterrupt:
         shown.close()
         interrupted(f"; run the same command to resume (finished points are in {output})")

@@ -29,6 +29,7 @@ from hopper import files
 from hopper.provenance import machine
 from hopper.crosscheck import ensemble, index, points, scenes, sweep
 from hopper.crosscheck.engines import EngineChoice
+from hopper.dem.scene import Scene
 from hopper.errors import HopperError, InvalidInput
 from hopper.flow import MODELS
 
@@ -150,18 +151,24 @@ def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Seq
                      progress: Callable[[str], None] | None = None, calibrator: Callable | None = None,
                      on_point: Callable[[int, int], None] | None = None, seeds: int | None = None,
                      scheduler=None, engines: EngineChoice | None = None,
-                     charts: Callable[[dict, str], None] | None = None) -> dict:
+                     charts: Callable[[dict, str], None] | None = None,
+                     max_overlap: float | None = None) -> dict:
     """The sweep over outlet sizes (module docstring) with hopper.crosscheck.sweep's directory, resume, seeds,
     executors and engines (hopper.crosscheck.engines: the large outlets may run in LAMMPS); returns the summary
     (also summary.json, and points.csv with a row per half-angle and outlet); charts(summary, output) writes its
-    chart (hopper.charts.crosscheck.save_outlet_charts; None: no chart)."""
+    chart (hopper.charts.crosscheck.save_outlet_charts; None: no chart). Where an outlet's deeper fill would press the
+    contacts together by `max_overlap` of the smallest diameter or more (None: the most a scene accepts,
+    MAX_STATIC_OVERLAP), its contacts are stiffened just enough
+    (hopper.crosscheck.scenes.stiffen); each point records the stiffness it ran with."""
     say = progress or (lambda msg: None)
     half_angles = sweep.check_half_angles(half_angles)
     outlets = check_outlets(outlets)
+    max_overlap = scenes.check_max_overlap(max_overlap)
     setup = sweep.prepare(scene_file, output, quick, calibration_file, seeds, jobs, say, calibrator,
-                          identity_extra={"outlets": outlets}, warn_clogging=False)
+                          identity_extra={"outlets": outlets, "max_overlap": max_overlap}, warn_clogging=False)
     base, cal = setup.base, setup.calibration
-    at = {(t, r): scenes.at_outlet(base, r, t, cal["solid_fraction"]) for t in half_angles for r in outlets}
+    at = {(t, r): scenes.at_outlet(base, r, t, cal["solid_fraction"], max_overlap, setup.seeds)
+          for t in half_angles for r in outlets}
     for r in outlets:  # clogging depends on the outlet: warn for each size that the literature says may clog
         for warning in scenes.clogging_warnings(at[(half_angles[0], r)]):
             say(f"crosscheck: warning: {warning}")
@@ -170,15 +177,15 @@ def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Seq
     start = time.perf_counter()
     engines = engines or EngineChoice()
     records, _ = sweep.run_all(output, swept, setup.threshold, jobs, scheduler, say, on_point, engines)
-    pts = [{**ensemble.point([records[sweep.Run(t, s, r)] for s in setup.seeds], setup.threshold), "outlet_ratio": r}
-           for t in half_angles for r in outlets]
+    pts = [{**ensemble.point([records[sweep.Run(t, s, r)] for s in setup.seeds], setup.threshold), "outlet_ratio": r,
+            **stiffness_of(at[(t, r)])} for t in half_angles for r in outlets]
     geometry = base.geometry
     summary = {"model": "crosscheck outlets", "scene": base.name, "geometry": geometry, "engine": engines.describe(),
                "quick": quick, "seeds": setup.seeds, "outlets": outlets,
                "material": {k: cal[k] for k in ("phi", "phi_error", "phi_w", "phi_w_error", "bulk_density",
                                                 "solid_fraction")},
                "particle_diameter": base.diameter, "density": base.density,
-               "mass_flow_threshold": setup.threshold,
+               "mass_flow_threshold": setup.threshold, "max_overlap": max_overlap, **stiffness_of(base),
                "fit_form": ("V/√(g D) = C_∞ (1 − k d/D)^n, n = 5/2 (cone) or 3/2 (slot per metre): Beverloo's "
                             "W = C ρ_b √g (D − k d)^n"),
                "fits": fits(pts, geometry, cal["phi"], cal["phi_w"], base.diameter), "points": pts,
@@ -189,6 +196,12 @@ def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Seq
     if charts is not None:
         charts(summary, output)
     return summary
+
+
+def stiffness_of(scene: Scene) -> dict[str, float]:
+    """The normal stiffness of a scene's [contact] and [wall_contact] laws (N/m, per metre of depth for discs, or
+    N/m² for Hertz), as {table}_stiffness."""
+    return {"contact_stiffness": scene.particle_law.stiffness, "wall_contact_stiffness": scene.wall_law.stiffness}
 
 
 #: points.csv of a sweep over outlets

@@ -15,10 +15,12 @@ settled). `--quick` scales N_0 down to QUICK_PARTICLES at θ_0.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
-from hopper.dem.scene import Scene, scene_from_dict
+from hopper.dem.scene import MAX_STATIC_OVERLAP, Scene, estimated_static_overlap, scene_from_dict
+from hopper.dem.scene_schema import contact_laws
 from hopper.errors import InvalidInput
 
 #: --quick: particles at the given scene's half-angle (the others follow from the fill height): a first look. Enough
@@ -133,15 +135,59 @@ def at_half_angle(scene: Scene, half_angle: float, solid_fraction: float) -> Sce
         raise InvalidInput(f"the scene swept to {half_angle:g}° ({count} particles): {exc}") from None
 
 
-def at_outlet(scene: Scene, outlet_ratio: float, half_angle: float, solid_fraction: float) -> Scene:
+def check_max_overlap(max_overlap: float | None) -> float:
+    """--max-overlap: a fraction of the smallest diameter in (0, MAX_STATIC_OVERLAP], None for MAX_STATIC_OVERLAP;
+    InvalidInput otherwise."""
+    if max_overlap is None:
+        return MAX_STATIC_OVERLAP
+    if not (math.isfinite(max_overlap) and 0.0 < max_overlap <= MAX_STATIC_OVERLAP):
+        raise InvalidInput(f"--max-overlap {max_overlap:g}: must be above 0 and at most {MAX_STATIC_OVERLAP:g} (the "
+                           "largest static overlap a DEM scene accepts), as a fraction of the smallest diameter")
+    return float(max_overlap)
+
+
+def _round_up(x: float) -> float:
+    """x rounded up to three significant figures, strictly above x."""
+    unit = 10.0 ** (math.floor(math.log10(x)) - 2)
+    return math.ceil(x / unit * (1.0 + 1e-12)) * unit
+
+
+def stiffen(data: dict, max_overlap: float, seeds: Sequence[int]) -> dict[str, float]:
+    """Raise, in the scene dict `data`, the stiffness of [contact] and then of [wall_contact] (which takes
+    [contact]'s unless it gives its own) where the fill's weight would press the contacts together by `max_overlap`
+    of the smallest diameter or more for any of the fill seeds `seeds` (the estimate of Scene.static_overlap, δ ∝ F/K
+    for linear springs and δ ∝ (F/K)^(2/3) for Hertz): to K (δ/δ_max), or K (δ/δ_max)^(3/2), rounded up at the third
+    significant figure, so the estimate falls just below δ_max. The other constants of the law (restitution, the
+    friction and rolling coefficients, the ratios to K) are kept, and the time step follows K when it is set by
+    run.steps_per_collision. A sweep over outlets keeps the fill height in outlet diameters, so the weight on a contact
+    grows with the outlet; this holds the overlap, the inverse of the stiffness number κ = d/δ, at δ_max above the
+    outlet where it reaches it. Returns {table: the stiffness it had} for each law raised (empty: none)."""
+    raised = {}
+    for table, which in (("contact", 0), ("wall_contact", 1)):
+        worst = max(estimated_static_overlap({**data, "scene": {**data["scene"], "seed": int(s)}})[table]
+                    for s in seeds)
+        if worst < max_overlap:
+            continue
+        law = contact_laws(data)[which]
+        stiffness = _round_up(law.stiffness * (worst / max_overlap) ** (1.5 if law.hertz else 1.0))
+        data.setdefault(table, {})["stiffness"] = stiffness
+        raised[table] = law.stiffness
+    return raised
+
+
+def at_outlet(scene: Scene, outlet_ratio: float, half_angle: float, solid_fraction: float,
+              max_overlap: float | None = None, seeds: Sequence[int] = ()) -> Scene:
     """The swept scene at `half_angle` (deg) with an outlet of `outlet_ratio` mean particle diameters (D/d, or B/d
     for a slot), keeping the converging height and the fill height in outlet diameters (H/D and h_f/D of the given
     scene), so that only D/d changes. The particle count follows from the volume as in `at_half_angle`; the discharge
-    time is lengthened by N/W, W ∝ D^(5/2) (cone) or B^(3/2) per metre (slot), Beverloo's scaling."""
+    time is lengthened by N/W, W ∝ D^(5/2) (cone) or B^(3/2) per metre (slot), Beverloo's scaling. Where the deeper
+    fill would press the contacts together by `max_overlap` of the smallest diameter or more (None: MAX_STATIC_OVERLAP;
+    for any of the fill seeds `seeds`, default the scene's own), the contacts are stiffened just enough (`stiffen`)."""
     if not (math.isfinite(outlet_ratio) and outlet_ratio > 1.0):
         raise InvalidInput(f"--outlets: {outlet_ratio:g} particle diameters is not an outlet (need more than 1)")
     if not 0.0 < half_angle < 90.0:
         raise InvalidInput(f"half-angle {half_angle:g}°: must be between 0 and 90° (from the vertical)")
+    max_overlap = check_max_overlap(max_overlap)
     scale = outlet_ratio * scene.diameter / scene.outlet
     h_f = fill_height(scene, solid_fraction)
     r0, H = 0.5 * scene.outlet, scene.height
@@ -152,6 +198,7 @@ def at_outlet(scene: Scene, outlet_ratio: float, half_angle: float, solid_fracti
     count = resize(data, scene, half_angle, ratio, scale, ratio / scale ** (2.5 if scene.geometry == "cone" else 1.5))
     data["scene"]["name"] = f"{scene.name}, half-angle {half_angle:g}°, outlet {outlet_ratio:g} d"
     try:
+        stiffen(data, max_overlap, seeds or [scene.seed])
         return scene_from_dict(data)
     except InvalidInput as exc:
         raise InvalidInput(f"the scene swept to {half_angle:g}° and D/d = {outlet_ratio:g} ({count} particles): "

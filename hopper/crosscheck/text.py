@@ -132,6 +132,9 @@ def format_outlet_summary(s: dict, output: str, markdown: bool = False) -> str:
     lines = [f"material (calibrated)   φ = {m['phi']:.2f} ± {m['phi_error']:.2f}°, φ_w = {m['phi_w']:.2f} ± "
              f"{m['phi_w_error']:.2f}°; DEM points (not measurements), {s['fit_form']}", ""]
     lines += _table(head, body, markdown) + [""]
+    stiffened = _stiffened(s, symbol)
+    if stiffened:
+        lines.append(stiffened)
     for f in s["fits"]:
         errors = "; ".join(f"{name} {_percent(e['off'])} → {_percent(e['on'])}" if name != "beverloo"
                            else f"{name} {_percent(e['on'])}" for name, e in f["model_errors"].items())
@@ -151,6 +154,22 @@ def format_outlet_summary(s: dict, output: str, markdown: bool = False) -> str:
     if markdown:
         lines = [("* " + line if line and not line.startswith("|") else line) for line in lines]
     return "\n".join(lines)
+
+
+def _stiffened(s: dict, symbol: str) -> str:
+    """The points whose contacts were stiffened to hold the static overlap (hopper.crosscheck.scenes.stiffen), or ""
+    (none, or a summary written before the stiffness was recorded)."""
+    keys = ("contact_stiffness", "wall_contact_stiffness")
+    if "max_overlap" not in s:
+        return ""
+    raised = [f"{p['half_angle']:g}° at {symbol}/d {p['outlet_ratio']:g}: "
+              + ", ".join(f"{key.removesuffix('_stiffness')} {p[key]:.3g}" for key in keys if p[key] != s[key])
+              for p in s["points"] if any(p[key] != s[key] for key in keys)]
+    if not raised:
+        return ""
+    return (f"stiffened to hold the estimated static overlap below {s['max_overlap']:g} d_min (--max-overlap; the "
+            f"scene's stiffness: contact {s['contact_stiffness']:.3g}, wall_contact {s['wall_contact_stiffness']:.3g}): "
+            + "; ".join(raised))
 
 
 def _percent(score: dict) -> str:

@@ -451,6 +451,12 @@ def scene_from_dict(data: dict) -> Scene:
     return scene
 
 
+def estimated_static_overlap(data: dict) -> dict[str, float]:
+    """Scene.static_overlap of a scene dict whose tables read (hopper.dem.scene_schema) but which need not pass the
+    whole scene's checks (scene_from_dict): how far the fill's weight would press its contacts together."""
+    return Scene(copy.deepcopy(data), **read_scene(data)).static_overlap()
+
+
 def load_scene(path: str) -> Scene:
     """Read and validate a scene TOML file (UTF-8 text; hopper.schema.read_toml)."""
     return scene_from_dict(read_toml(path))

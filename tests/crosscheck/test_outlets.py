@@ -95,6 +95,12 @@ def test_a_tiny_sweep_over_outlets_fits_each_half_angle(tmp_path, json_vocabular
     with pytest.raises(InvalidInput, match="--outlets"):  # the same directory with other outlets
         outlets.run_outlet_sweep(SCENE, [25.0], [6.0, 8.0, 12.0], str(tmp_path / "o"), quick=True,
                                  calibration_file=CALIBRATION)
+    with pytest.raises(InvalidInput, match="other options"):  # ... or another --max-overlap
+        outlets.run_outlet_sweep(SCENE, [25.0], [6.0, 8.0, 10.0], str(tmp_path / "o"), quick=True,
+                                 calibration_file=CALIBRATION, max_overlap=0.001)
+    for p in summary["points"]:  # none needed here
+        assert (p["contact_stiffness"], p["wall_contact_stiffness"]) == (summary["contact_stiffness"],
+                                                                         summary["wall_contact_stiffness"])
 
 
 def test_outlet_sizes_that_would_share_a_file_are_refused():

@@ -118,3 +118,65 @@ def test_a_steep_slot_hopper_is_poured_whole_and_easier_fills_are_unchanged(monk
     with pytest.raises(InvalidInput, match="only 10737 of 10809"):
         steep.build(refresh=False)
     assert np.array_equal(easy.build(refresh=False).x, now)
+
+
+WEDGE = load_scene(EXAMPLES / "crosscheck-wedge.toml")
+"""The slot of discs: its calibrated stiffness presses a fill 32 slot widths deep together by more than the limit."""
+
+
+def test_a_deep_fill_is_stiffened_just_enough_and_the_time_step_follows():
+    """At B/d = 32 the unstiffened estimate is above MAX_STATIC_OVERLAP; stiffened, K grows by δ/δ_max (linear
+    springs, δ ∝ 1/K), every seed's estimate falls just below δ_max (within 1 %, the rounding of K up at three figures), the
+    other constants of the law are kept, and the time step (steps_per_collision) falls as t_c ∝ 1/√K at fixed
+    restitution (eq. 13.2)."""
+    from hopper.dem.scene import MAX_STATIC_OVERLAP, Scene, estimated_static_overlap
+    from hopper.dem.scene_schema import read_scene
+
+    soft = WEDGE.particle_law.stiffness
+    stiff = scenes.at_outlet(WEDGE, 32.0, 15.0, 0.8, seeds=[1, 2, 3])
+    k_new = stiff.particle_law.stiffness
+    data = stiff.to_dict()
+    data["contact"]["stiffness"] = soft  # the scene as it was before the stiffening
+    before = estimated_static_overlap(data)["contact"]
+    assert before > MAX_STATIC_OVERLAP  # the case the sweep refused
+    assert scenes.stiffen(data, MAX_STATIC_OVERLAP, [1, 2, 3]) == {"contact": soft}  # the wall takes [contact]'s K
+    assert data["contact"]["stiffness"] == k_new
+    worst = max(estimated_static_overlap({**data, "scene": {**data["scene"], "seed": s}})["contact"] for s in (1, 2, 3))
+    assert 0.99 * MAX_STATIC_OVERLAP < worst < MAX_STATIC_OVERLAP
+    assert k_new / soft == pytest.approx(before / MAX_STATIC_OVERLAP, rel=0.01)
+    data["contact"]["stiffness"] = soft
+    soft_scene = Scene(data, **read_scene(data))  # unchecked: scene_from_dict refuses it
+    assert stiff.wall_law.stiffness == k_new and stiff.particle_law.friction == soft_scene.particle_law.friction
+    assert stiff.particle_law.restitution == soft_scene.particle_law.restitution
+    assert stiff.time_step() / soft_scene.time_step() == pytest.approx(math.sqrt(soft / k_new), rel=1e-9)
+
+
+def test_an_outlet_whose_fill_passes_keeps_its_stiffness():
+    """The points a sweep ran before the stiffening are the ones it runs now: below the limit nothing changes."""
+    for ratio in (6.0, 24.0):
+        swept = scenes.at_outlet(WEDGE, ratio, 15.0, 0.8, seeds=[1, 2, 3])
+        assert swept.particle_law.stiffness == WEDGE.particle_law.stiffness
+        assert swept.to_dict()["contact"] == WEDGE.to_dict()["contact"]
+
+
+def test_hertz_contacts_are_stiffened_by_the_three_halves_power_and_a_wall_of_its_own_separately():
+    """δ ∝ (F/K)^(2/3) for Hertz: K grows by (δ/δ_max)^(3/2); a [wall_contact] with its own, softer stiffness is
+    raised on its own estimate."""
+    from hopper.dem.scene import estimated_static_overlap
+
+    data = WEDGE.to_dict()
+    data["contact"].update(hertz=True, stiffness=2.0e7, hertz_reference_speed=1.0)
+    data["wall_contact"] = {**data.get("wall_contact", {}), "hertz": True, "stiffness": 1.0e7}
+    target = 0.5 * min(estimated_static_overlap(data).values())
+    before = estimated_static_overlap(data)
+    raised = scenes.stiffen(data, target, [WEDGE.seed])
+    assert set(raised) == {"contact", "wall_contact"}
+    for table, k0 in (("contact", 2.0e7), ("wall_contact", 1.0e7)):
+        assert data[table]["stiffness"] / k0 == pytest.approx((before[table] / target) ** 1.5, rel=0.01)
+        assert 0.99 * target < estimated_static_overlap(data)[table] < target
+
+
+@pytest.mark.parametrize("value", [0.0, -0.001, 0.011, float("nan")])
+def test_a_max_overlap_outside_the_scene_limit_is_refused(value):
+    with pytest.raises(InvalidInput, match="--max-overlap"):
+        scenes.at_outlet(WEDGE, 12.0, 15.0, 0.8, max_overlap=value)

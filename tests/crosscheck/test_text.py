@@ -39,3 +39,15 @@ def test_a_half_angle_with_too_few_points_prints_no_fit_with_the_reason():
     text = format_outlet_summary(_summary(), "out")
     assert "25°: no fit: 2 points with a discharge rate; the fit needs at least 3" in text
     assert "(DEM points)" in text  # the terminal table is labelled as DEM points too
+
+
+def test_the_points_whose_contacts_were_stiffened_are_named_with_their_stiffness():
+    s = _summary()
+    given = {"contact_stiffness": 1.0e6, "wall_contact_stiffness": 1.0e6}
+    s.update(given, max_overlap=0.01)
+    for p in s["points"]:
+        p.update(given)
+    assert "stiffened" not in format_outlet_summary(s, "out")
+    s["points"][3].update(contact_stiffness=1.27e6, wall_contact_stiffness=1.27e6)
+    line = next(line for line in format_outlet_summary(s, "out").splitlines() if line.startswith("stiffened"))
+    assert "below 0.01 d_min" in line and line.endswith("15° at D/d 16: contact 1.27e+06, wall_contact 1.27e+06")
