@@ -440,13 +440,14 @@ def test_below_phi_28_the_spread_of_the_criteria_is_the_margins_error_and_inside
 
 
 def test_the_discharge_step_leads_with_the_recommended_rate_whose_velocity_the_regime_takes():
-    """The built-in glass beads: the recommended model's rate and band (outside the DEM evidence: D/d = 21.7), and the
-    regime checks at that model's outlet velocity, not the first model's."""
+    """The built-in glass beads: the recommended model's rate and band (inside the DEM evidence: D/d = 21.7 at 20°, which
+    the 20° cone's sweep over D/d = 6–24 covers), and the regime checks at that model's outlet velocity, not the first
+    model's."""
     d = run_design(default_scene())
     r = d.steps["discharge"]
     rec = r.recommendation
     chosen = next(x for x in r.results if x.model == rec.model)
-    assert rec.mass_flow_rate == chosen.mass_flow_rate_kg_s and not rec.covered
+    assert rec.mass_flow_rate == chosen.mass_flow_rate_kg_s and rec.covered
     lo, hi = rec.band
     assert lo == pytest.approx(rec.mass_flow_rate * (1 - rec.relative_error))
     assert hi == pytest.approx(rec.mass_flow_rate * (1 + rec.relative_error))

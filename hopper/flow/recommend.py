@@ -251,6 +251,6 @@ def format_recommendation(rec, unit: str) -> list[str]:
     lines = [f"recommended: {rec.model} {rec.mass_flow_rate:.4g} {unit}, band {lo:.4g}–{hi:.4g} {unit} "
              f"(± {100 * rec.relative_error:.1f} %)" + ("" if rec.covered else ", outside the evidence"),
              f"  {rec.reason}"]
-    lines += [f"  evidence: {e.kind}, {e.flow_pattern} flow, {e.points_scored} points, RMS "
+    lines += [f"  evidence: {e.kind}, {e.flow_pattern} flow, {e.points_scored} point{'s' * (e.points_scored != 1)}, RMS "
               f"{100 * e.rms_relative_error:.1f} %: {e.source}" for e in rec.evidence]
     return lines

@@ -23,9 +23,9 @@ def test_one_model_json():
 
 
 def test_default_is_the_recommended_rate_with_its_band_and_the_models_beside_it():
-    """Without --model: the recommended rate leads; the default glass beads (20°, D/d = 21.7) lie outside the DEM
-    evidence by D/d only (the cone swept across D/d at 20° reaches D/d = 16, a factor 1.36 short), which the result
-    says by dimension, and its band is wider than the nearest evidence's error."""
+    """Without --model: the recommended rate leads; the default glass beads (20°, D/d = 21.7) lie inside the DEM
+    evidence (the cone swept across D/d = 6–24 at 20°), so the band is the covering evidence's error. An outlet of
+    0.1 m (D/d = 43.5) lies outside it by D/d only, which the result says by dimension, with a wider band."""
     result = run("--json")
     assert result.exit_code == 0, result.output
     data = json.loads(result.output)
@@ -33,13 +33,16 @@ def test_default_is_the_recommended_rate_with_its_band_and_the_models_beside_it(
     assert rec["model"] in {r["model"] for r in data["results"] if r["applies"]}
     lo, hi = rec["mass_flow_rate_band"]
     assert lo < rec["mass_flow_rate"] < hi and rec["relative_error"] > 0
-    assert not rec["covered"] and [o.split(" (")[0] for o in rec["outside"]] == ["D/d = 21.7"]
-    assert rec["relative_error"] > rec["evidence"][0]["rms_relative_error"]
+    assert rec["covered"] and rec["relative_error"] == rec["evidence"][0]["rms_relative_error"]
     assert rec["evidence"][0]["kind"] == "DEM" and data["flow_pattern"] == "mass"
     assert data["units"]["mass_flow_rate_band"] == "kg/s"
     text = run().output
-    assert text.startswith(f"recommended: {rec['model']}") and "outside the evidence" in text
+    assert text.startswith(f"recommended: {rec['model']}") and "outside the evidence" not in text
     assert "error (RMS vs DEM)" in text and "size term: effective outlet D − k·d with k = 1.5" in text
+    wide = json.loads(run("--outlet", "0.1", "--json").output)["recommended"]
+    assert not wide["covered"] and [o.split(" (")[0] for o in wide["outside"]] == ["D/d = 43.5"]
+    assert wide["relative_error"] > wide["evidence"][0]["rms_relative_error"]
+    assert "outside the evidence" in run("--outlet", "0.1").output
 
 
 def test_inside_the_evidence_and_a_users_k():
