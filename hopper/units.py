@@ -213,7 +213,7 @@ UNITS.update({
     "contact": TEXT, "wall_contact": TEXT, "stiffness": ("N/m", "N/m²", "N/m³"), "friction": DIMENSIONLESS,
     # a sweep over outlets: the stiffness each point ran with, and the static overlap (over d_min) it was held below
     "contact_stiffness": ("N/m", "N/m²", "N/m³"), "wall_contact_stiffness": ("N/m", "N/m²", "N/m³"),
-    "max_overlap": DIMENSIONLESS,
+    "max_overlap": DIMENSIONLESS, "max_particle_steps": DIMENSIONLESS,
     "restitution": DIMENSIONLESS, "damping_rate": "1/s", "tangential_stiffness_ratio": DIMENSIONLESS,
     "tangential_damping_ratio": DIMENSIONLESS, "hertz": TEXT, "rolling_friction": DIMENSIONLESS,
     "rolling_stiffness_ratio": DIMENSIONLESS, "rolling_damping_ratio": DIMENSIONLESS, "friction_limit": TEXT,

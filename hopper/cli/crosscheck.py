@@ -25,6 +25,9 @@ from hopper.errors import InvalidInput
               help="with --outlets: where an outlet's deeper fill would press the contacts together by this fraction "
                    "of the smallest diameter or more, stiffen its contacts just enough (default: the most a DEM scene "
                    "accepts) [-]")
+@click.option("--max-particle-steps", "max_particle_steps", type=float, default=None, metavar="N",
+              help="with --outlets: an outlet whose run may take more than the DEM's work limit (count × its step "
+                   "limits; the runs stop once their window has passed, much sooner) may take up to N [-]")
 @click.option("--jobs", type=int, default=None,
               help="DEM runs in parallel processes (default: the number of cores) [-]")
 @click.option("--quick", is_flag=True,
@@ -48,8 +51,9 @@ from hopper.errors import InvalidInput
               help="use this calibration (the JSON of `hopper dem calibrate --json`) instead of calibrating")
 @click.option("--markdown", is_flag=True, help="print the points as the docs' table")
 @options.JSON
-def crosscheck(scene_file: str, half_angles: str, outlets: str | None, max_overlap: float | None, jobs: int | None,
-               quick: bool, seeds: int | None, scheduler: str | None, engine: str, ranks: int, lammps_above: int, output: str,
+def crosscheck(scene_file: str, half_angles: str, outlets: str | None, max_overlap: float | None,
+               max_particle_steps: float | None, jobs: int | None, quick: bool, seeds: int | None,
+               scheduler: str | None, engine: str, ranks: int, lammps_above: int, output: str,
                calibration_file: str | None, markdown: bool, as_json: bool) -> None:
     """Theory meets DEM: calibrate the material of SCENE_FILE (φ, φ_w), run the DEM at each half-angle (the same
     outlet and fill height) and compare the flow pattern and the discharge with the radial stress field.
@@ -66,8 +70,9 @@ def crosscheck(scene_file: str, half_angles: str, outlets: str | None, max_overl
 
     angles = parse_list("--half-angles", half_angles)
     ratios = None if outlets is None else parse_list("--outlets", outlets)
-    if max_overlap is not None and ratios is None:
-        raise InvalidInput("--max-overlap: only with --outlets (a sweep over the half-angle keeps the fill height)")
+    for name, value in (("--max-overlap", max_overlap), ("--max-particle-steps", max_particle_steps)):
+        if value is not None and ratios is None:
+            raise InvalidInput(f"{name}: only with --outlets (a sweep over the half-angle keeps the fill height)")
     shown = progress.SweepProgress(as_json)
     engines = choose(engine, ranks, lammps_above, shown.say)
     if jobs is None:  # a LAMMPS point takes --np cores
@@ -78,7 +83,8 @@ def crosscheck(scene_file: str, half_angles: str, outlets: str | None, max_overl
     try:
         summary = (run_sweep(scene_file, angles, output, charts=save_sweep_charts, **common) if ratios is None
                    else run_outlet_sweep(scene_file, angles, ratios, output, charts=save_outlet_charts,
-                                         max_overlap=max_overlap, **common))
+                                         max_overlap=max_overlap, max_particle_steps=max_particle_steps,
+                                         **common))
     except KeyboardInterrupt:
         shown.close()
         interrupted(f"; run the same command to resume (finished points are in {output})")

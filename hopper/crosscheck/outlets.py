@@ -152,22 +152,26 @@ def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Seq
                      on_point: Callable[[int, int], None] | None = None, seeds: int | None = None,
                      scheduler=None, engines: EngineChoice | None = None,
                      charts: Callable[[dict, str], None] | None = None,
-                     max_overlap: float | None = None) -> dict:
+                     max_overlap: float | None = None, max_particle_steps: float | None = None) -> dict:
     """The sweep over outlet sizes (module docstring) with hopper.crosscheck.sweep's directory, resume, seeds,
     executors and engines (hopper.crosscheck.engines: the large outlets may run in LAMMPS); returns the summary
     (also summary.json, and points.csv with a row per half-angle and outlet); charts(summary, output) writes its
     chart (hopper.charts.crosscheck.save_outlet_charts; None: no chart). Where an outlet's deeper fill would press the
     contacts together by `max_overlap` of the smallest diameter or more (None: the most a scene accepts,
     MAX_STATIC_OVERLAP), its contacts are stiffened just enough
-    (hopper.crosscheck.scenes.stiffen); each point records the stiffness it ran with."""
+    (hopper.crosscheck.scenes.stiffen); each point records the stiffness it ran with. An outlet whose run may take
+    more than the package's work limit at its step limits gets `max_particle_steps` as its own (None: it is refused;
+    hopper.crosscheck.scenes.allow_work)."""
     say = progress or (lambda msg: None)
     half_angles = sweep.check_half_angles(half_angles)
     outlets = check_outlets(outlets)
     max_overlap = scenes.check_max_overlap(max_overlap)
+    max_particle_steps = scenes.check_max_particle_steps(max_particle_steps)
     setup = sweep.prepare(scene_file, output, quick, calibration_file, seeds, jobs, say, calibrator,
-                          identity_extra={"outlets": outlets, "max_overlap": max_overlap}, warn_clogging=False)
+                          identity_extra={"outlets": outlets, "max_overlap": max_overlap,
+                                          "max_particle_steps": max_particle_steps}, warn_clogging=False)
     base, cal = setup.base, setup.calibration
-    at = {(t, r): scenes.at_outlet(base, r, t, cal["solid_fraction"], max_overlap, setup.seeds)
+    at = {(t, r): scenes.at_outlet(base, r, t, cal["solid_fraction"], max_overlap, setup.seeds, max_particle_steps)
           for t in half_angles for r in outlets}
     for r in outlets:  # clogging depends on the outlet: warn for each size that the literature says may clog
         for warning in scenes.clogging_warnings(at[(half_angles[0], r)]):
@@ -178,7 +182,8 @@ def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Seq
     engines = engines or EngineChoice()
     records, _ = sweep.run_all(output, swept, setup.threshold, jobs, scheduler, say, on_point, engines)
     pts = [{**ensemble.point([records[sweep.Run(t, s, r)] for s in setup.seeds], setup.threshold), "outlet_ratio": r,
-            **stiffness_of(at[(t, r)])} for t in half_angles for r in outlets]
+            **stiffness_of(at[(t, r)]), "max_particle_steps": at[(t, r)].run["max_particle_steps"]}
+           for t in half_angles for r in outlets]
     geometry = base.geometry
     summary = {"model": "crosscheck outlets", "scene": base.name, "geometry": geometry, "engine": engines.describe(),
                "quick": quick, "seeds": setup.seeds, "outlets": outlets,
@@ -186,6 +191,7 @@ def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Seq
                                                 "solid_fraction")},
                "particle_diameter": base.diameter, "density": base.density,
                "mass_flow_threshold": setup.threshold, "max_overlap": max_overlap, **stiffness_of(base),
+               "max_particle_steps": max_particle_steps,
                "fit_form": ("V/√(g D) = C_∞ (1 − k d/D)^n, n = 5/2 (cone) or 3/2 (slot per metre): Beverloo's "
                             "W = C ρ_b √g (D − k d)^n"),
                "fits": fits(pts, geometry, cal["phi"], cal["phi_w"], base.diameter), "points": pts,

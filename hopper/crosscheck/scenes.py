@@ -19,7 +19,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from hopper.dem.scene import MAX_STATIC_OVERLAP, Scene, estimated_static_overlap, scene_from_dict
+from hopper.dem.budget import MAX_PARTICLE_STEPS, worst_work
+from hopper.dem.scene import MAX_STATIC_OVERLAP, Scene, scene_from_dict, unchecked_scene
 from hopper.dem.scene_schema import contact_laws
 from hopper.errors import InvalidInput
 
@@ -164,7 +165,7 @@ def stiffen(data: dict, max_overlap: float, seeds: Sequence[int]) -> dict[str, f
     outlet where it reaches it. Returns {table: the stiffness it had} for each law raised (empty: none)."""
     raised = {}
     for table, which in (("contact", 0), ("wall_contact", 1)):
-        worst = max(estimated_static_overlap({**data, "scene": {**data["scene"], "seed": int(s)}})[table]
+        worst = max(unchecked_scene({**data, "scene": {**data["scene"], "seed": int(s)}}).static_overlap()[table]
                     for s in seeds)
         if worst < max_overlap:
             continue
@@ -175,14 +176,42 @@ def stiffen(data: dict, max_overlap: float, seeds: Sequence[int]) -> dict[str, f
     return raised
 
 
+def check_max_particle_steps(max_particle_steps: float | None) -> float | None:
+    """--max-particle-steps: None, or a number of particle-steps at least the package's MAX_PARTICLE_STEPS (it
+    raises the limit); InvalidInput otherwise."""
+    if max_particle_steps is None:
+        return None
+    if not (math.isfinite(max_particle_steps) and max_particle_steps >= MAX_PARTICLE_STEPS):
+        raise InvalidInput(f"--max-particle-steps {max_particle_steps:g}: must be at least {MAX_PARTICLE_STEPS:.0e}, "
+                           "the limit a DEM scene has without it (it raises that limit for the large outlets)")
+    return float(max_particle_steps)
+
+
+def allow_work(data: dict, max_particle_steps: float | None) -> bool:
+    """Set run.max_particle_steps = `max_particle_steps` in the scene dict `data` if its run may take more than
+    MAX_PARTICLE_STEPS at its step limits (hopper.dem.budget.worst_work); True if set. The limits are the settle cap
+    (10 free-fall times) and the discharge cap, which a sweep scales by N/W from the given scene's (there eight or so
+    full discharges): a run stops once its steady window has passed, for the sweeps of docs/crosscheck.md about 15
+    times sooner than that. Scenes within the package's limit are not changed (None: none is)."""
+    if max_particle_steps is None:
+        return False
+    if worst_work(unchecked_scene(data)) <= MAX_PARTICLE_STEPS:
+        return False
+    data.setdefault("run", {})["max_particle_steps"] = max_particle_steps
+    return True
+
+
 def at_outlet(scene: Scene, outlet_ratio: float, half_angle: float, solid_fraction: float,
-              max_overlap: float | None = None, seeds: Sequence[int] = ()) -> Scene:
+              max_overlap: float | None = None, seeds: Sequence[int] = (),
+              max_particle_steps: float | None = None) -> Scene:
     """The swept scene at `half_angle` (deg) with an outlet of `outlet_ratio` mean particle diameters (D/d, or B/d
     for a slot), keeping the converging height and the fill height in outlet diameters (H/D and h_f/D of the given
     scene), so that only D/d changes. The particle count follows from the volume as in `at_half_angle`; the discharge
     time is lengthened by N/W, W ∝ D^(5/2) (cone) or B^(3/2) per metre (slot), Beverloo's scaling. Where the deeper
     fill would press the contacts together by `max_overlap` of the smallest diameter or more (None: MAX_STATIC_OVERLAP;
-    for any of the fill seeds `seeds`, default the scene's own), the contacts are stiffened just enough (`stiffen`)."""
+    for any of the fill seeds `seeds`, default the scene's own), the contacts are stiffened just enough (`stiffen`).
+    A scene whose run may take more than the package's work limit gets `max_particle_steps` as its own limit
+    (`allow_work`; None: it is refused)."""
     if not (math.isfinite(outlet_ratio) and outlet_ratio > 1.0):
         raise InvalidInput(f"--outlets: {outlet_ratio:g} particle diameters is not an outlet (need more than 1)")
     if not 0.0 < half_angle < 90.0:
@@ -199,6 +228,7 @@ def at_outlet(scene: Scene, outlet_ratio: float, half_angle: float, solid_fracti
     data["scene"]["name"] = f"{scene.name}, half-angle {half_angle:g}°, outlet {outlet_ratio:g} d"
     try:
         stiffen(data, max_overlap, seeds or [scene.seed])
+        allow_work(data, check_max_particle_steps(max_particle_steps))
         return scene_from_dict(data)
     except InvalidInput as exc:
         raise InvalidInput(f"the scene swept to {half_angle:g}° and D/d = {outlet_ratio:g} ({count} particles): "

@@ -132,9 +132,7 @@ def format_outlet_summary(s: dict, output: str, markdown: bool = False) -> str:
     lines = [f"material (calibrated)   φ = {m['phi']:.2f} ± {m['phi_error']:.2f}°, φ_w = {m['phi_w']:.2f} ± "
              f"{m['phi_w_error']:.2f}°; DEM points (not measurements), {s['fit_form']}", ""]
     lines += _table(head, body, markdown) + [""]
-    stiffened = _stiffened(s, symbol)
-    if stiffened:
-        lines.append(stiffened)
+    lines += [line for line in (_stiffened(s, symbol), _work_raised(s, symbol)) if line]
     for f in s["fits"]:
         errors = "; ".join(f"{name} {_percent(e['off'])} → {_percent(e['on'])}" if name != "beverloo"
                            else f"{name} {_percent(e['on'])}" for name, e in f["model_errors"].items())
@@ -170,6 +168,16 @@ def _stiffened(s: dict, symbol: str) -> str:
     return (f"stiffened to hold the estimated static overlap below {s['max_overlap']:g} d_min (--max-overlap; the "
             f"scene's stiffness: contact {s['contact_stiffness']:.3g}, wall_contact {s['wall_contact_stiffness']:.3g}): "
             + "; ".join(raised))
+
+
+def _work_raised(s: dict, symbol: str) -> str:
+    """The points whose work limit --max-particle-steps raised (hopper.crosscheck.scenes.allow_work), or ""."""
+    raised = [f"{p['half_angle']:g}° at {symbol}/d {p['outlet_ratio']:g}" for p in s["points"]
+              if p.get("max_particle_steps") is not None]
+    if not raised:
+        return ""
+    return (f"work limit raised to {s['max_particle_steps']:.3g} particle-steps (--max-particle-steps) for: "
+            + ", ".join(raised))
 
 
 def _percent(score: dict) -> str:

@@ -47,13 +47,26 @@ def step_limits(scene: Scene) -> tuple[float, float]:
     return settle, discharge
 
 
+def work_limit(scene: Scene) -> float:
+    """The most particle-steps the scene's run may take: run.max_particle_steps, or MAX_PARTICLE_STEPS."""
+    given = scene.run["max_particle_steps"]
+    return MAX_PARTICLE_STEPS if given is None else given
+
+
+def worst_work(scene: Scene) -> float:
+    """The particle-steps of the run at its step limits (count × (settle + discharge steps), step_limits)."""
+    settle, discharge = step_limits(scene)
+    return scene.count * (settle + discharge)
+
+
 def check_work(scene: Scene) -> None:
-    """Refuse a run that may take more than MAX_PARTICLE_STEPS particle-steps, or whose discharge would be
-    sampled fewer than MIN_DISCHARGE_CHUNKS times; the message names the keys behind the numbers."""
+    """Refuse a run that may take more than work_limit particle-steps, or whose discharge would be sampled fewer
+    than MIN_DISCHARGE_CHUNKS times; the message names the keys behind the numbers."""
     settle, discharge = step_limits(scene)
     dt = scene.time_step()
-    work = scene.count * (settle + discharge)
-    if not work <= MAX_PARTICLE_STEPS:
+    work = worst_work(scene)
+    limit = work_limit(scene)
+    if not work <= limit:
         if scene.fill["settle_steps"] is not None:
             settle_src = "fill.settle_steps"
         elif scene.fill["settle_time_max"] is not None:
@@ -65,8 +78,10 @@ def check_work(scene: Scene) -> None:
         raise InvalidInput(
             f"the run may take up to {work:.3g} particle-steps (particles.count = {scene.count} × "
             f"({settle:.3g} settle steps, from {settle_src}, + {discharge:.3g} discharge steps, from {dis_src}) "
-            f"at dt = {dt:.3g} s, from {scene.dt_source()}), more than the limit {MAX_PARTICLE_STEPS:.0e} "
-            "(hours of computing); use fewer particles, a shorter run or a larger time step")
+            f"at dt = {dt:.3g} s, from {scene.dt_source()}), more than the limit {limit:.3g} "
+            f"({'run.max_particle_steps' if scene.run['max_particle_steps'] is not None else 'the default'}: hours "
+            "of computing); use fewer particles, a shorter run or a larger time step, or raise "
+            "run.max_particle_steps")
     chunks = discharge / scene.run["chunk_steps"]
     if chunks < MIN_DISCHARGE_CHUNKS:
         raise InvalidInput(

@@ -39,7 +39,8 @@ Tables and keys (defaults in brackets; see examples/dem-wedge.toml):
                 dashpot_velocity ["predicted": v(t) + dt F/m; "half_step": v(t + dt/2), as LAMMPS; integrate.py],
                 reinsert [false], remove_below [−d_max], chunk_steps [200; the discharge is sampled once per chunk,
                 at least MIN_DISCHARGE_CHUNKS times], stop_after_window [false: true ends the discharge once the
-                steady window has passed, as `hopper crosscheck` does]
+                steady window has passed, as `hopper crosscheck` does], max_particle_steps [MAX_PARTICLE_STEPS:
+                the most particle-steps the run may take at its step limits (hopper.dem.budget)]
 [measure]       window [[0.1, 0.6]]: fractions of the initial mass discharged, in [0, 1] (above 1 only with
                 run.reinsert), fields [true], cell [2 d], mass_flow_threshold [0.3: Johanson's mass-flow index], band [2 d], blocks [8]
 
@@ -435,12 +436,18 @@ def _volume(dim: int, r: np.ndarray) -> np.ndarray:
     return 4.0 / 3.0 * np.pi * r**3 if dim == 3 else np.pi * r**2
 
 
+def unchecked_scene(data: dict) -> Scene:
+    """The Scene of a dict whose tables read (hopper.dem.scene_schema; InvalidInput names the bad key) without the
+    checks of the whole scene that scene_from_dict adds: to estimate what a scene would cost or how far its fill
+    would press its contacts before it is made acceptable (hopper.crosscheck.scenes). Not for running."""
+    return Scene(copy.deepcopy(data), **read_scene(data))
+
+
 def scene_from_dict(data: dict) -> Scene:
     """Validate a scene dict (as parsed from TOML) and return a Scene; InvalidInput names the bad key. Each table is
     read by hopper.dem.scene_schema, then the whole scene is checked: its particle mass, memory (before anything of the
     run's size is allocated), fill, time step, work, speed and static overlap."""
-    fields = read_scene(data)
-    scene = Scene(copy.deepcopy(data), **fields)
+    scene = unchecked_scene(data)
     scene.smallest_mass()  # a usable particle mass
     check_memory(scene)  # before anything of the size of the run is allocated
     scene.fill_region()  # validates the fill against the walls
@@ -449,12 +456,6 @@ def scene_from_dict(data: dict) -> Scene:
     scene.check_speed()
     scene.check_static_overlap()
     return scene
-
-
-def estimated_static_overlap(data: dict) -> dict[str, float]:
-    """Scene.static_overlap of a scene dict whose tables read (hopper.dem.scene_schema) but which need not pass the
-    whole scene's checks (scene_from_dict): how far the fill's weight would press its contacts together."""
-    return Scene(copy.deepcopy(data), **read_scene(data)).static_overlap()
 
 
 def load_scene(path: str) -> Scene:

@@ -41,7 +41,7 @@ _KEYS = {
     "fill": {"bottom", "top", "radius", "velocity", "solid_fraction", "settle_steps", "ke_threshold",
              "settle_time_max"},
     "run": {"dt", "steps_per_collision", "skin", "discharge_time", "discharge_steps", "reinsert", "remove_below",
-            "chunk_steps", "dashpot_velocity", "stop_after_window"},
+            "chunk_steps", "dashpot_velocity", "stop_after_window", "max_particle_steps"},
     "measure": {"window", "fields", "cell", "mass_flow_threshold", "band", "blocks"},
 }
 
@@ -238,6 +238,7 @@ def read_scene(data: dict) -> dict:
         "chunk_steps": integer(ru, "run", "chunk_steps", 200),
         "dashpot_velocity": choice(ru, "run", "dashpot_velocity", DASHPOT_VELOCITIES, "predicted"),
         "stop_after_window": boolean(ru, "run", "stop_after_window", False),
+        "max_particle_steps": number(ru, "run", "max_particle_steps", None, positive=True),
     }
     if run["discharge_time"] is None and run["discharge_steps"] is None:
         raise InvalidInput("missing key run.discharge_time (or run.discharge_steps)")

@@ -129,23 +129,23 @@ def test_a_deep_fill_is_stiffened_just_enough_and_the_time_step_follows():
     springs, δ ∝ 1/K), every seed's estimate falls just below δ_max (within 1 %, the rounding of K up at three figures), the
     other constants of the law are kept, and the time step (steps_per_collision) falls as t_c ∝ 1/√K at fixed
     restitution (eq. 13.2)."""
-    from hopper.dem.scene import MAX_STATIC_OVERLAP, Scene, estimated_static_overlap
-    from hopper.dem.scene_schema import read_scene
+    from hopper.dem.scene import MAX_STATIC_OVERLAP, unchecked_scene
 
     soft = WEDGE.particle_law.stiffness
     stiff = scenes.at_outlet(WEDGE, 32.0, 15.0, 0.8, seeds=[1, 2, 3])
     k_new = stiff.particle_law.stiffness
     data = stiff.to_dict()
     data["contact"]["stiffness"] = soft  # the scene as it was before the stiffening
-    before = estimated_static_overlap(data)["contact"]
+    before = unchecked_scene(data).static_overlap()["contact"]
     assert before > MAX_STATIC_OVERLAP  # the case the sweep refused
     assert scenes.stiffen(data, MAX_STATIC_OVERLAP, [1, 2, 3]) == {"contact": soft}  # the wall takes [contact]'s K
     assert data["contact"]["stiffness"] == k_new
-    worst = max(estimated_static_overlap({**data, "scene": {**data["scene"], "seed": s}})["contact"] for s in (1, 2, 3))
+    worst = max(unchecked_scene({**data, "scene": {**data["scene"], "seed": s}}).static_overlap()["contact"]
+                for s in (1, 2, 3))
     assert 0.99 * MAX_STATIC_OVERLAP < worst < MAX_STATIC_OVERLAP
     assert k_new / soft == pytest.approx(before / MAX_STATIC_OVERLAP, rel=0.01)
     data["contact"]["stiffness"] = soft
-    soft_scene = Scene(data, **read_scene(data))  # unchecked: scene_from_dict refuses it
+    soft_scene = unchecked_scene(data)  # scene_from_dict refuses it
     assert stiff.wall_law.stiffness == k_new and stiff.particle_law.friction == soft_scene.particle_law.friction
     assert stiff.particle_law.restitution == soft_scene.particle_law.restitution
     assert stiff.time_step() / soft_scene.time_step() == pytest.approx(math.sqrt(soft / k_new), rel=1e-9)
@@ -162,21 +162,37 @@ def test_an_outlet_whose_fill_passes_keeps_its_stiffness():
 def test_hertz_contacts_are_stiffened_by_the_three_halves_power_and_a_wall_of_its_own_separately():
     """δ ∝ (F/K)^(2/3) for Hertz: K grows by (δ/δ_max)^(3/2); a [wall_contact] with its own, softer stiffness is
     raised on its own estimate."""
-    from hopper.dem.scene import estimated_static_overlap
+    from hopper.dem.scene import unchecked_scene
 
     data = WEDGE.to_dict()
     data["contact"].update(hertz=True, stiffness=2.0e7, hertz_reference_speed=1.0)
     data["wall_contact"] = {**data.get("wall_contact", {}), "hertz": True, "stiffness": 1.0e7}
-    target = 0.5 * min(estimated_static_overlap(data).values())
-    before = estimated_static_overlap(data)
+    before = unchecked_scene(data).static_overlap()
+    target = 0.5 * min(before.values())
     raised = scenes.stiffen(data, target, [WEDGE.seed])
     assert set(raised) == {"contact", "wall_contact"}
     for table, k0 in (("contact", 2.0e7), ("wall_contact", 1.0e7)):
         assert data[table]["stiffness"] / k0 == pytest.approx((before[table] / target) ** 1.5, rel=0.01)
-        assert 0.99 * target < estimated_static_overlap(data)[table] < target
+        assert 0.99 * target < unchecked_scene(data).static_overlap()[table] < target
 
 
 @pytest.mark.parametrize("value", [0.0, -0.001, 0.011, float("nan")])
 def test_a_max_overlap_outside_the_scene_limit_is_refused(value):
     with pytest.raises(InvalidInput, match="--max-overlap"):
         scenes.at_outlet(WEDGE, 12.0, 15.0, 0.8, max_overlap=value)
+
+
+def test_a_large_outlet_past_the_work_limit_is_refused_or_given_the_limit_asked_for():
+    """The 25° cone at D/d = 24 (about 108,000 spheres) may take more than MAX_PARTICLE_STEPS at its step limits:
+    refused by default, naming the key; with max_particle_steps it gets that limit, and only it: the 16 d scene,
+    within the package's limit, is the same scene with or without the option (its points stay valid)."""
+    from hopper.dem.budget import MAX_PARTICLE_STEPS, worst_work
+
+    with pytest.raises(InvalidInput, match="D/d = 24 .*raise run.max_particle_steps"):
+        scenes.at_outlet(CONE, 24.0, 25.0, 0.6)
+    big = scenes.at_outlet(CONE, 24.0, 25.0, 0.6, max_particle_steps=4e11)
+    assert big.run["max_particle_steps"] == 4e11 and MAX_PARTICLE_STEPS < worst_work(big) <= 4e11
+    assert (scenes.at_outlet(CONE, 16.0, 25.0, 0.6, max_particle_steps=4e11).to_dict()
+            == scenes.at_outlet(CONE, 16.0, 25.0, 0.6).to_dict())
+    with pytest.raises(InvalidInput, match="--max-particle-steps"):
+        scenes.at_outlet(CONE, 16.0, 25.0, 0.6, max_particle_steps=1e10)

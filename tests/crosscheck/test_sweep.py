@@ -179,6 +179,8 @@ def test_cli_with_a_given_calibration(tiny, tmp_path, json_vocabulary, monkeypat
     (["--half-angles", "nan"], "finite"),
     (["--half-angles", "20", "--jobs", "0"], "--jobs 0"),
     (["--half-angles", "20", "--max-overlap", "0.005"], "--max-overlap: only with --outlets"),
+    (["--half-angles", "20", "--max-particle-steps", "4e11"], "--max-particle-steps: only with --outlets"),
+    (["--half-angles", "20", "--outlets", "6,8,12", "--max-particle-steps", "1e9"], "must be at least 1e+11"),
     (["--half-angles", "20", "--outlets", "24,32,40", "--max-overlap", "0.02"], "at most 0.01"),
 ])
 def test_bad_input_one_line_exit_2(args, says, tmp_path, user_error):

@@ -51,3 +51,12 @@ def test_the_points_whose_contacts_were_stiffened_are_named_with_their_stiffness
     s["points"][3].update(contact_stiffness=1.27e6, wall_contact_stiffness=1.27e6)
     line = next(line for line in format_outlet_summary(s, "out").splitlines() if line.startswith("stiffened"))
     assert "below 0.01 d_min" in line and line.endswith("15° at D/d 16: contact 1.27e+06, wall_contact 1.27e+06")
+
+
+def test_the_points_whose_work_limit_was_raised_are_named():
+    s = _summary()
+    assert "work limit" not in format_outlet_summary(s, "out")
+    s["max_particle_steps"] = 4e11
+    s["points"][3]["max_particle_steps"] = 4e11
+    line = next(line for line in format_outlet_summary(s, "out").splitlines() if line.startswith("work limit"))
+    assert line == "work limit raised to 4e+11 particle-steps (--max-particle-steps) for: 15° at D/d 16"

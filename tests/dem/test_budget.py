@@ -2,9 +2,12 @@
 memory estimate against the arrays a built system holds."""
 import math
 
-from hopper.dem.budget import SETTLE_FREE_FALL_TIMES, memory_estimate, step_limits
+import pytest
+
+from hopper.dem.budget import MAX_PARTICLE_STEPS, SETTLE_FREE_FALL_TIMES, memory_estimate, step_limits, worst_work
 from hopper.dem.fill import FILL_BATCH
-from hopper.dem.scene import scene_from_dict
+from hopper.dem.scene import scene_from_dict, unchecked_scene
+from hopper.errors import InvalidInput
 from hopper.dem.simulate import Simulation
 
 from .test_simulate import SMALL  # a small 2D wedge in reduced units (d = m = g = 1)
@@ -30,3 +33,16 @@ def test_memory_estimate_bounds_the_arrays():
     need = memory_estimate(sim.scene)
     per_particles = need["particles"] - FILL_BATCH * 6 * 8
     assert held <= per_particles + need["grid"] < 10 * held
+
+
+def test_the_work_limit_is_the_package_s_unless_the_scene_raises_it():
+    """A run whose count × step limits passes MAX_PARTICLE_STEPS is refused, naming the key that raises it; with
+    run.max_particle_steps at least that work it is accepted, and a limit below the work refuses it again."""
+    long = {**SMALL, "run": {**SMALL["run"], "discharge_time": 1.0e9}}
+    work = worst_work(unchecked_scene(long))
+    assert work > MAX_PARTICLE_STEPS
+    with pytest.raises(InvalidInput, match="raise run.max_particle_steps"):
+        scene_from_dict(long)
+    assert scene_from_dict({**long, "run": {**long["run"], "max_particle_steps": work}}).count == SMALL["particles"]["count"]
+    with pytest.raises(InvalidInput, match=r"more than the limit .* \(run.max_particle_steps"):
+        scene_from_dict({**long, "run": {**long["run"], "max_particle_steps": 0.5 * work}})
