@@ -10,7 +10,11 @@ from hopper.crosscheck import evidence
 from hopper.errors import InvalidInput
 
 DOCS = (Path(__file__).parents[2] / "docs" / "crosscheck.md").read_text(encoding="utf-8")
-BLOCKS = re.findall(r"<!-- measured: (hopper crosscheck .*?) -->\n(.*?)<!-- /measured -->", DOCS, re.S)
+BLOCKS = [(command, body) for command, body in
+          re.findall(r"<!-- measured: (hopper crosscheck .*?) -->\n(.*?)<!-- /measured -->", DOCS, re.S)
+          if "--max-overlap" not in command]
+"""The sweeps of docs/crosscheck.md that are evidence: all but the stiffness check, the discs again with stiffer
+contacts (--max-overlap), which tests the DEM and would count those outlets twice."""
 
 
 @pytest.fixture(scope="module")
