@@ -29,7 +29,7 @@ from hopper import files
 from hopper.provenance import machine
 from hopper.crosscheck import ensemble, index, points, scenes, sweep
 from hopper.crosscheck.engines import EngineChoice
-from hopper.dem.scene import Scene
+from hopper.dem.scene import MAX_STATIC_OVERLAP, Scene
 from hopper.errors import HopperError, InvalidInput
 from hopper.flow import MODELS
 
@@ -169,7 +169,8 @@ def run_outlet_sweep(scene_file: str, half_angles: Sequence[float], outlets: Seq
     max_particle_steps = scenes.check_max_particle_steps(max_particle_steps)
     setup = sweep.prepare(scene_file, output, quick, calibration_file, seeds, jobs, say, calibrator,
                           identity_extra={"outlets": outlets, "max_overlap": max_overlap,
-                                          "max_particle_steps": max_particle_steps}, warn_clogging=False)
+                                          "max_particle_steps": max_particle_steps}, warn_clogging=False,
+                          identity_defaults={"max_overlap": MAX_STATIC_OVERLAP, "max_particle_steps": None})
     base, cal = setup.base, setup.calibration
     at = {(t, r): scenes.at_outlet(base, r, t, cal["solid_fraction"], max_overlap, setup.seeds, max_particle_steps)
           for t in half_angles for r in outlets}

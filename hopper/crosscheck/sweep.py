@@ -179,11 +179,12 @@ class Setup:
 
 def prepare(scene_file: str, output: str, quick: bool, calibration_file: str | None, seeds: int | None, jobs: int,
             say: Callable[[str], None], calibrator: Callable | None, identity_extra: dict | None = None,
-            warn_clogging: bool = True) -> Setup:
+            warn_clogging: bool = True, identity_defaults: dict | None = None) -> Setup:
     """Check the options, make (or reopen) the output directory, warn of clogging at the base scene's outlet
     (`warn_clogging`; a sweep over outlets warns per outlet), and calibrate the material once
     (or take the given or saved calibration). A directory of another sweep (scene, options, seeds, calibration) is
-    refused."""
+    refused; `identity_defaults` are the values of options a directory written before they existed lacks (it is
+    resumed when they are given their defaults)."""
     if jobs < 1:
         raise InvalidInput(f"--jobs {jobs}: need at least 1")
     output = os.path.abspath(output)  # the runs' checkpoint paths must mean the same on a Dask worker
@@ -199,7 +200,10 @@ def prepare(scene_file: str, output: str, quick: bool, calibration_file: str | N
                 **(identity_extra or {})}
     manifest = os.path.join(output, "sweep.json")
     if os.path.exists(manifest):
-        if _read_json(manifest, "sweep").get("identity") != _plain(identity):
+        saved = _read_json(manifest, "sweep").get("identity")
+        if isinstance(saved, dict):
+            saved = {**_plain(identity_defaults or {}), **saved}
+        if saved != _plain(identity):
             raise InvalidInput(f"--output {output!r} holds a sweep of another scene or other options (or another "
                                "--calibration, --seeds or --outlets); use another directory (or remove it)")
     else:

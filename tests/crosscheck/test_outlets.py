@@ -1,5 +1,6 @@
 """The sweep over outlet sizes: Beverloo's form fitted to DEM points (against its closed form), the scenes keep
 their heights in outlet diameters, and a tiny sweep end to end."""
+import json
 import math
 import pathlib
 
@@ -98,6 +99,16 @@ def test_a_tiny_sweep_over_outlets_fits_each_half_angle(tmp_path, json_vocabular
     with pytest.raises(InvalidInput, match="other options"):  # ... or another --max-overlap
         outlets.run_outlet_sweep(SCENE, [25.0], [6.0, 8.0, 10.0], str(tmp_path / "o"), quick=True,
                                  calibration_file=CALIBRATION, max_overlap=0.001)
+    manifest = tmp_path / "o" / "sweep.json"  # a directory written before --max-overlap and --max-particle-steps
+    old = json.loads(manifest.read_text())
+    for key in ("max_overlap", "max_particle_steps"):
+        del old["identity"][key]
+    manifest.write_text(json.dumps(old))
+    outlets.run_outlet_sweep(SCENE, [25.0], [6.0, 8.0, 10.0], str(tmp_path / "o"), quick=True,
+                             calibration_file=CALIBRATION)  # resumed with their defaults
+    with pytest.raises(InvalidInput, match="other options"):
+        outlets.run_outlet_sweep(SCENE, [25.0], [6.0, 8.0, 10.0], str(tmp_path / "o"), quick=True,
+                                 calibration_file=CALIBRATION, max_overlap=0.005)
     for p in summary["points"]:  # none needed here
         assert (p["contact_stiffness"], p["wall_contact_stiffness"]) == (summary["contact_stiffness"],
                                                                          summary["wall_contact_stiffness"])
