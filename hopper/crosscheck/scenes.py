@@ -187,18 +187,14 @@ def check_max_particle_steps(max_particle_steps: float | None) -> float | None:
     return float(max_particle_steps)
 
 
-def allow_work(data: dict, max_particle_steps: float | None) -> bool:
+def allow_work(data: dict, max_particle_steps: float | None) -> None:
     """Set run.max_particle_steps = `max_particle_steps` in the scene dict `data` if its run may take more than
-    MAX_PARTICLE_STEPS at its step limits (hopper.dem.budget.worst_work); True if set. The limits are the settle cap
-    (10 free-fall times) and the discharge cap, which a sweep scales by N/W from the given scene's (there eight or so
-    full discharges): a run stops once its steady window has passed, for the sweeps of docs/crosscheck.md about 15
-    times sooner than that. Scenes within the package's limit are not changed (None: none is)."""
-    if max_particle_steps is None:
-        return False
-    if worst_work(unchecked_scene(data)) <= MAX_PARTICLE_STEPS:
-        return False
-    data.setdefault("run", {})["max_particle_steps"] = max_particle_steps
-    return True
+    MAX_PARTICLE_STEPS at its step limits (hopper.dem.budget.worst_work). The limits are the settle cap (10 free-fall
+    times) and the discharge cap, which a sweep scales by N/W from the given scene's (there eight or so full
+    discharges): a run stops once its steady window has passed, for the 20° cone at D/d = 24 about 13 times sooner
+    than that. Scenes within the package's limit are not changed (None: none is)."""
+    if max_particle_steps is not None and worst_work(unchecked_scene(data)) > MAX_PARTICLE_STEPS:
+        data.setdefault("run", {})["max_particle_steps"] = max_particle_steps
 
 
 def at_outlet(scene: Scene, outlet_ratio: float, half_angle: float, solid_fraction: float,
