@@ -5,6 +5,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 import hopper
 
 PACKAGE = Path(hopper.__file__).resolve().parent
@@ -22,6 +24,7 @@ def _shot(root: Path) -> str:
     return run.stdout.strip()
 
 
+@pytest.mark.slow  # three fresh interpreters compile the integrator: about 15 s
 def test_an_edit_to_an_inlined_kernel_recompiles_its_callers(tmp_path):
     copy = tmp_path / "hopper"
     shutil.copytree(PACKAGE, copy, ignore=shutil.ignore_patterns("__pycache__"))

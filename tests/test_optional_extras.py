@@ -6,6 +6,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 
 #: a Python in which the lammps package cannot be found: importlib.util.find_spec gives None and import fails
@@ -14,6 +16,7 @@ WITHOUT_LAMMPS = ("import sys; sys.modules['lammps'] = None; import pytest; "
                   "'tests']))")
 
 
+@pytest.mark.slow  # a fresh interpreter collects the whole suite: about 10 s
 def test_the_suite_collects_and_skips_lammps_tests_without_the_extra():
     run = subprocess.run([sys.executable, "-c", WITHOUT_LAMMPS], cwd=ROOT, capture_output=True, text=True,
                          timeout=600)

@@ -51,9 +51,9 @@ def test_every_page_names_a_command_beside_every_measured_table():
             assert "|---" in body or "```" in body, (name, command)  # a table, or the command's own printout
 
 
-#: tables whose command takes over a minute even with FASTER (SciPy's references and solve_bvp, 1,000 limits): the
-#: slow set (`pytest -m slow`, which .ci/run also runs)
-SLOW = {"hopper bench stress --markdown"}
+#: tables whose command takes over a minute even with FASTER (stress: SciPy's references and solve_bvp, 1,000 limits)
+#: or a quarter of one (kinematic: FiPy's per-step solves at every refinement): the slow set (`pytest -m slow`, which .ci/run also runs)
+SLOW = {"hopper bench stress --markdown", "hopper bench kinematic --markdown"}
 
 
 @pytest.mark.parametrize("kind, command, body",

@@ -281,6 +281,7 @@ def _scene_file(tmp_path, **changes) -> str:
     return str(path)
 
 
+@pytest.mark.slow  # one quick calibration through the command line: about 15 s
 def test_cli_json_follows_the_vocabulary(tmp_path, monkeypatch):
     """The JSON and then the text of one calibration: the second command reuses the first's result (the same scene
     and options; that a seed reproduces a calibration is tested above), so the material is calibrated once."""
