@@ -454,7 +454,7 @@ def summarise(base: Scene, calibration: dict, records: list[dict], threshold: fl
         "dem_transition": dem,
         "transition_differences": differences,
         "model_errors": theory.model_errors(records, geometry, phi, phi_w, base.outlet, base.diameter),
-        "model_errors_size_term": describe(base.diameter, BEVERLOO_K_SPHERES),
+        "model_errors_size_term": describe(base.diameter, BEVERLOO_K_SPHERES, geometry),
         "seeds": records[0]["seeds"],
         "without_flow_pattern": [{"half_angle": m["half_angle"], "seed": m["seed"], "status": m["status"],
                                   "flow_pattern_reason": m.get("flow_pattern_reason") or m["reason"]}

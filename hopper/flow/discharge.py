@@ -174,7 +174,7 @@ class DischargeResult:
     @property
     def size_term(self) -> str:
         """Whether the rate has the size term D − k d, with which k (hopper.flow.size)."""
-        return size.describe(self.particle_diameter_m, self.annulus_k)
+        return size.describe(self.particle_diameter_m, self.annulus_k, self.geometry)
 
     @property
     def applies(self) -> bool:

@@ -47,9 +47,11 @@ def size_factor(m: int, outlet: float, particle_diameter: float, k: float) -> fl
     return effective_fraction(outlet, particle_diameter, k) ** (m + 1.5)
 
 
-def describe(particle_diameter: float | None, k: float) -> str:
-    """What the result says about its size term."""
+def describe(particle_diameter: float | None, k: float, geometry: str = "cone") -> str:
+    """What the result says about its size term: D − k·d for a cone's outlet diameter, B − k·d for a wedge's
+    (a slot's) width."""
     if particle_diameter is None:
         return NO_SIZE_TERM
-    return (f"effective outlet D − k·d with k = {k:g}, d = {particle_diameter:g} m (Beverloo's empty annulus, "
+    outlet = "B" if geometry == "wedge" else "D"
+    return (f"effective outlet {outlet} − k·d with k = {k:g}, d = {particle_diameter:g} m (Beverloo's empty annulus, "
             "docs/reference.md §4.8)")

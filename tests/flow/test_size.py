@@ -20,6 +20,7 @@ def test_rate_with_particles_is_the_rate_of_the_effective_outlet(model, geometry
     effective = discharge(model, geometry=geometry, outlet=outlet - k * d, **SCENE)
     assert with_size.mass_flow_rate_kg_s == pytest.approx(effective.mass_flow_rate_kg_s, rel=1e-12)
     assert with_size.annulus_k == k and "k = 1.5" in with_size.size_term
+    assert f"effective outlet {'D' if geometry == 'cone' else 'B'} − k·d" in with_size.size_term  # slot: its width B
     assert effective.size_term == NO_SIZE_TERM and effective.to_dict()["annulus_k"] is None
 
 
