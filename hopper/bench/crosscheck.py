@@ -10,15 +10,12 @@ by (error / target)² (a longer or shorter window; beyond the contents of one fi
 """
 from __future__ import annotations
 
-import concurrent.futures as cf
-import multiprocessing
-import os
 from collections.abc import Callable
 
 import numpy as np
 
 from hopper.bench import machine, measured_on
-from hopper.crosscheck.points import exit_with_parent
+from hopper.crosscheck.executor import local_pool
 from hopper.crosscheck.sweep import base_scene
 from hopper.dem.scene import Scene, scene_from_dict
 
@@ -87,8 +84,7 @@ def run_bench(scene_file: str, jobs: int = 1, progress: Callable[[str], None] | 
     say(f"bench crosscheck: {', '.join(str(s.count) for s in scenes)} particles at {base.half_angle_deg:g}°, "
         f"windows {', '.join(f'{a:g}-{b:g}' for a, b in WINDOWS)}")
     if jobs > 1:
-        with cf.ProcessPoolExecutor(max_workers=min(jobs, len(scenes)), mp_context=multiprocessing.get_context("spawn"),
-                                    initializer=exit_with_parent, initargs=(os.getpid(),)) as pool:
+        with local_pool(jobs, len(scenes)) as pool:
             runs = list(pool.map(_run, [s.to_dict() for s in scenes]))
     else:
         runs = [_run(s.to_dict()) for s in scenes]

@@ -4,7 +4,7 @@ Both are `concurrent.futures` executors, so the sweep submits its points and col
 same way: a point that raises a HopperError comes back as that error, Ctrl-C cancels what has not started.
 
 * local: `jobs` spawned processes (numba's kernels are not fork-safe), each ending itself when the sweep process
-  is gone (hopper.crosscheck.points.exit_with_parent);
+  is gone, and interrupting its point when the sweep stops (hopper.crosscheck.points.watch_sweep);
 * Dask (`--scheduler ADDRESS`, the optional extra `hopper[dask]`): the points run on the workers of an existing
   `dask.distributed` cluster, through `Client.get_executor`. The workers write each point's checkpoint where the
   sweep's output directory is, so on several machines that directory must be on a file system they share; a
@@ -29,14 +29,17 @@ CONNECT_TIMEOUT = 10.0
 
 @contextlib.contextmanager
 def local_pool(jobs: int, tasks: int) -> Iterator[cf.Executor]:
-    """min(jobs, tasks) spawned worker processes; on an exception (Ctrl-C included) the waiting points are cancelled
-    and the running ones finish saving their checkpoints before it is raised."""
+    """min(jobs, tasks) spawned worker processes. On an exception (Ctrl-C included) the running points are
+    interrupted and save their checkpoints, the waiting ones are cancelled or, if already handed to a worker, not
+    started (points.watch_sweep), and then it is raised."""
     context = multiprocessing.get_context("spawn")
+    stop = context.Event()
     with cf.ProcessPoolExecutor(max_workers=max(1, min(jobs, tasks)), mp_context=context,
-                                initializer=points.exit_with_parent, initargs=(os.getpid(),)) as pool:
+                                initializer=points.watch_sweep, initargs=(os.getpid(), stop)) as pool:
         try:
             yield pool
         except BaseException:
+            stop.set()
             pool.shutdown(wait=True, cancel_futures=True)
             raise
 

@@ -35,32 +35,42 @@ CHECKPOINT_EVERY = 60.0
 
 #: seconds between a worker's checks that the sweep that started it is still there
 PARENT_POLL = 1.0
-#: set in a sweep's worker processes (exit_with_parent)
-_worker = {"in_sweep": False}
+#: set in a sweep's worker processes (watch_sweep): that this process is one, and its sweep's stop event
+_worker = {"in_sweep": False, "stop": None}
 
 
-def exit_with_parent(parent: int) -> None:
-    """Worker initializer: end this worker when the sweep process `parent` is gone (killed without cleaning up), so
-    that no orphan goes on computing, or writes a checkpoint that a resumed sweep is writing too."""
+def watch_sweep(parent: int, stop=None) -> None:
+    """Worker initializer. End this worker when the sweep process `parent` is gone (killed without cleaning up), so
+    that no orphan goes on computing, or writes a checkpoint that a resumed sweep is writing too. When the sweep
+    sets `stop` (a multiprocessing Event: Ctrl-C or an error in the sweep), interrupt the point this worker runs,
+    as Ctrl-C would (it saves its checkpoint), and start no other (run_point): a point the pool had already handed
+    to a worker cannot be cancelled, and would otherwise run to its end while the sweep waits."""
     def watch() -> None:
+        interrupted = False
         while os.getppid() == parent:
-            time.sleep(PARENT_POLL)
+            if stop is None or interrupted:
+                time.sleep(PARENT_POLL)
+            elif stop.wait(PARENT_POLL):
+                os.kill(os.getpid(), signal.SIGINT)  # taken by a running point, ignored by an idle worker
+                interrupted = True
         os._exit(1)
 
-    threading.Thread(target=watch, daemon=True).start()
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # an idle worker ignores Ctrl-C; run_point takes it while it runs
-    _worker["in_sweep"] = True
+    _worker.update(in_sweep=True, stop=stop)
+    threading.Thread(target=watch, daemon=True).start()  # after: its SIGINT must not end the worker's start-up
 
 
 @contextlib.contextmanager
 def _ctrl_c_while_running() -> Iterator[None]:
     """In a sweep's worker, Ctrl-C is taken (Simulation.run then saves the checkpoint) only while a point runs, and
-    ignored again after; elsewhere nothing is changed."""
+    ignored again after; a point of a sweep that has stopped is not started. Elsewhere nothing is changed."""
     if not _worker["in_sweep"]:
         yield
         return
     signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
+        if _worker["stop"] is not None and _worker["stop"].is_set():  # checked after the handler is in place: a
+            raise KeyboardInterrupt  # stop set since is answered by the SIGINT that watch_sweep sends
         yield
     finally:
         signal.signal(signal.SIGINT, signal.SIG_IGN)

@@ -61,3 +61,26 @@ def test_without_dask_the_scheduler_option_says_what_to_install(monkeypatch):
     with pytest.raises(InvalidInput, match=r"hopper\[dask\]"):
         with executor.pool_for(1, 1, "tcp://127.0.0.1:9"):
             pass
+
+
+def test_a_stopped_pool_interrupts_its_running_points_and_starts_no_waiting_one(tmp_path):
+    """An exception in the sweep (here Ctrl-C in the sweep process alone) while two workers run two of three points,
+    each minutes long: the pool has already handed the third to a worker (a ProcessPoolExecutor queues one call
+    more than it has workers, which cancel_futures cannot take back). The running points are interrupted, the
+    third is not started, and the pool is closed in seconds rather than after three points."""
+    import time
+
+    from hopper.crosscheck import points
+    from hopper.dem.scene import load_scene
+
+    scene = load_scene(HERE.parent.parent / "examples" / "crosscheck-cone.toml").to_dict()
+    checkpoints = [tmp_path / f"p{i}.checkpoint.npz" for i in range(3)]
+    start = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        with executor.local_pool(2, 3) as pool:
+            futures = [pool.submit(points.run_point, scene, str(c)) for c in checkpoints]
+            time.sleep(5.0)  # the workers start and take the first two points
+            raise KeyboardInterrupt
+    assert time.monotonic() - start < 60.0
+    assert all(f.cancelled() or isinstance(f.exception(), KeyboardInterrupt) for f in futures)
+    assert not checkpoints[2].exists()  # never begun

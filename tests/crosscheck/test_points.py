@@ -78,7 +78,7 @@ import concurrent.futures as cf, multiprocessing, os, sys, time
 from hopper.crosscheck import points
 if __name__ == "__main__":
     pool = cf.ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn"),
-                                  initializer=points.exit_with_parent, initargs=(os.getpid(),))
+                                  initializer=points.watch_sweep, initargs=(os.getpid(),))
     print(pool.submit(os.getpid).result(), flush=True)
     pool.submit(time.sleep, 60)
     time.sleep(0.5)
