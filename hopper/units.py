@@ -247,12 +247,14 @@ UNITS.update({
     "seed_flow_patterns": TEXT, "index_block_error": DIMENSIONLESS, "index_seed_scatter": DIMENSIONLESS,
     "dimensionless_discharge_block_error": DIMENSIONLESS, "dimensionless_discharge_seed_scatter": DIMENSIONLESS,
     "seed_transitions": TEXT, "transition_seed_interval": "deg", "transition_seed_interval_reason": TEXT,
-    # a sweep over outlet sizes (hopper.crosscheck.outlets)
+    # a sweep over outlet sizes (hopper.crosscheck.outlets, hopper.crosscheck.beverloo_fit)
     "outlets": DIMENSIONLESS, "outlet_ratio": DIMENSIONLESS, "fits": TEXT, "fit_form": TEXT, "exponent": DIMENSIONLESS,
     "c_infinity": DIMENSIONLESS, "c_infinity_error": DIMENSIONLESS, "beverloo_k": DIMENSIONLESS,
     "beverloo_k_error": DIMENSIONLESS, "reduced_chi_squared": DIMENSIONLESS, "points_fitted": DIMENSIONLESS,
     "fit_reason": TEXT, "flow_patterns": TEXT, "continuum_limits": TEXT, "relative_difference": DIMENSIONLESS,
     "off": TEXT, "on": TEXT,
+    # the outlet sweeps among the package's DEM points (hopper.crosscheck.outlet_evidence)
+    "outlet_sweeps": TEXT, "sweep": TEXT,
     # hopper bench crosscheck (hopper.bench.crosscheck.run_bench): relative errors, wall times to each target
     "targets": DIMENSIONLESS, "discharged_window": DIMENSIONLESS, "rate_relative_error": DIMENSIONLESS, "index_relative_error": DIMENSIONLESS,
     "rate_wall_time_to": "s", "index_wall_time_to": "s", "settle_wall_time": "s", "discharge_wall_time": "s",

@@ -68,11 +68,14 @@ def discharge_command(geometry, phi, phi_w, half_angle, outlet, density, particl
 @opt.output("", "the evidence CSV to write (hopper/data/discharge_evidence.csv to replace the package's); none: "
                 "print only")
 @click.option("--markdown", is_flag=True, help="print the per-model table of errors without and with the size term")
+@click.option("--fits", is_flag=True,
+              help="print the outlet sweeps instead: V/√(g D) against D/d, Beverloo's C_∞ and k fitted to each, and "
+                   "each model's error across D/d without and with the size term (Markdown tables, the README's)")
 @click.option("--points-out", type=click.Path(dir_okay=False), default="", metavar="CSV",
               help="also write the sweeps' DEM points in the form the package holds them "
                    "(hopper/data/crosscheck_dem_points.csv to replace the package's)")
 @opt.JSON
-def discharge_evidence_command(summaries, output, markdown, points_out, as_json):
+def discharge_evidence_command(summaries, output, markdown, fits, points_out, as_json):
     """Each discharge model's RMS error against the DEM points of cross-check sweeps, per flow pattern, without and
     with the size term: the evidence the recommended rate rests on (hopper.crosscheck.evidence).
 
@@ -91,6 +94,12 @@ def discharge_evidence_command(summaries, output, markdown, points_out, as_json)
         write_text(points_out, points_csv(found), "points CSV")
     if output:
         write_text(output, to_csv(rows), "evidence CSV")
+    if fits:
+        from hopper.crosscheck import outlet_evidence
+
+        fitted = outlet_evidence.fit_rows(outlet_evidence.outlet_sweeps(found))
+        emit({"outlet_sweeps": fitted}, as_json, outlet_evidence.markdown(fitted))
+        return
     emit({"evidence": rows}, as_json, table(rows) if markdown else to_csv(rows).rstrip("\n"))
 
 

@@ -119,7 +119,7 @@ def format_summary(s: dict, output: str, markdown: bool = False) -> str:
 
 def format_outlet_summary(s: dict, output: str, markdown: bool = False) -> str:
     """The sweep over outlets for people: the points as a table, and per half-angle Beverloo's C_∞ and k fitted to
-    them beside each continuum model's limit (hopper.crosscheck.outlets)."""
+    them beside each continuum model's limit (hopper.crosscheck.beverloo_fit)."""
     m = s["material"]
     symbol = "B" if s["geometry"] == "wedge" else "D"
     head = ["half-angle", f"{symbol}/d", "particles", "seeds", "flow", "mass-flow index", f"V/√(g {symbol})",

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from hopper.charts.crosscheck import outlets_figure
-from hopper.crosscheck import outlets
+from hopper.crosscheck import beverloo_fit
 
 
 def _summary(c: float, k: float) -> dict:
@@ -13,7 +13,7 @@ def _summary(c: float, k: float) -> dict:
     pts = [{"half_angle": 20.0, "outlet_ratio": r, "dimensionless_discharge": c * (1 - k / r) ** 1.5,
             "dimensionless_discharge_error": 0.01 * c * (1 - k / r) ** 1.5, "flow_pattern": "mass"} for r in ratios]
     return {"geometry": "wedge", "outlets": ratios, "points": pts, "scene": "a slot", "material": {"phi": 30.0,
-            "phi_w": 15.0}, "fits": outlets.fits(pts, "wedge", 30.0, 15.0, 0.003)}
+            "phi_w": 15.0}, "fits": beverloo_fit.fits(pts, "wedge", 30.0, 15.0, 0.003)}
 
 
 def test_the_outlet_chart_draws_the_fit_through_the_points_towards_its_limit():

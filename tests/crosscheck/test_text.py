@@ -1,7 +1,7 @@
 """The sweeps as text (hopper.crosscheck.text): what the tables and fit lines say is what the summary holds."""
 import re
 
-from hopper.crosscheck import outlets
+from hopper.crosscheck import beverloo_fit
 from hopper.crosscheck.text import format_outlet_summary
 
 C_TRUE, K_TRUE = 1.1, 1.2
@@ -20,7 +20,7 @@ def _summary() -> dict:
     pts = [_point(15.0, r) for r in (6.0, 8.0, 12.0, 16.0)] + [_point(25.0, r) for r in (6.0, 8.0)]
     return {"geometry": "cone", "points": pts, "fit_form": "V/√(g D) = C_∞ (1 − k d/D)^(5/2)",
             "material": {"phi": 30.0, "phi_error": 0.5, "phi_w": 15.0, "phi_w_error": 0.2},
-            "fits": outlets.fits(pts, "cone", 30.0, 15.0, 0.003), "wall_time": 1.0, "machine": "this machine",
+            "fits": beverloo_fit.fits(pts, "cone", 30.0, 15.0, 0.003), "wall_time": 1.0, "machine": "this machine",
             "date": "today"}
 
 
