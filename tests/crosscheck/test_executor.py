@@ -82,5 +82,7 @@ def test_a_stopped_pool_interrupts_its_running_points_and_starts_no_waiting_one(
             time.sleep(5.0)  # the workers start and take the first two points
             raise KeyboardInterrupt
     assert time.monotonic() - start < 60.0
-    assert all(f.cancelled() or isinstance(f.exception(), KeyboardInterrupt) for f in futures)
+    # none finished: each was cancelled or ended by the interrupt (a KeyboardInterrupt, or numba's SystemError if
+    # it came while compiled code ran)
+    assert all(f.cancelled() or isinstance(f.exception(), (KeyboardInterrupt, SystemError)) for f in futures)
     assert not checkpoints[2].exists()  # never begun
