@@ -2,6 +2,7 @@
 
 Both are `concurrent.futures` executors, so the sweep submits its points and collects them as they finish in the
 same way: a point that raises a HopperError comes back as that error, Ctrl-C cancels what has not started.
+On the local pool it also interrupts the running points, which save their checkpoints.
 
 * local: `jobs` spawned processes (numba's kernels are not fork-safe), each ending itself when the sweep process
   is gone, and interrupting its point when the sweep stops (hopper.crosscheck.points.watch_sweep);

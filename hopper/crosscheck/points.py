@@ -20,11 +20,15 @@ import signal
 import threading
 import time
 from collections.abc import Iterator
+from typing import TYPE_CHECKING
 
 from hopper import __version__
 from hopper.crosscheck import index
 from hopper.dem.scene import Scene, scene_from_dict
 from hopper.errors import InvalidInput
+
+if TYPE_CHECKING:
+    from multiprocessing.synchronize import Event
 
 #: points.csv: readable by `hopper chart discharge --points` (hopper.flow.measured)
 COLUMNS = ("half_angle_deg", "dimensionless_discharge", "error", "flow_pattern", "mass_flow_index", "index_error",
@@ -39,7 +43,7 @@ PARENT_POLL = 1.0
 _worker = {"in_sweep": False, "stop": None}
 
 
-def watch_sweep(parent: int, stop=None) -> None:
+def watch_sweep(parent: int, stop: Event | None = None) -> None:
     """Worker initializer. End this worker when the sweep process `parent` is gone (killed without cleaning up), so
     that no orphan goes on computing, or writes a checkpoint that a resumed sweep is writing too. When the sweep
     sets `stop` (a multiprocessing Event: Ctrl-C or an error in the sweep), interrupt the point this worker runs,
