@@ -17,6 +17,8 @@ from hopper.crosscheck.beverloo_fit import fits
 OUTLET_LABEL = re.compile(r"^(?P<sweep>.+), D/d = (?P<ratio>[0-9.]+)$")
 #: the models' names in the tables
 MODEL_NAMES = {"mcjs": "mcjs", "hourglass": "hour-glass", "johanson": "Johanson", "beverloo": "Beverloo"}
+#: the models without particle size, whose own limit as D/d → ∞ is put beside C_∞
+CONTINUUM = ("mcjs", "hourglass", "johanson")
 
 
 def outlet_sweeps(summaries: list[dict]) -> list[dict]:
@@ -61,6 +63,10 @@ def _rms(score: dict) -> str:
     return "n/a" if score["rms_relative_error"] is None else f"{100 * score['rms_relative_error']:.0f}"
 
 
+def _relative(limit: dict) -> str:
+    return "n/a" if limit["relative_difference"] is None else f"{100 * limit['relative_difference']:+.0f} %"
+
+
 def _before_after(model: str, errors: dict) -> str:
     """RMS % without → with the size term; one number for Beverloo (it has the term in its formula) and "n/a" for
     a model that gives no rate for these points."""
@@ -85,17 +91,15 @@ def points_table(rows: list[dict]) -> str:
 
 
 def fits_table(rows: list[dict]) -> str:
-    """Per sweep and half-angle: the D/d range, Beverloo's fit (C_∞ = V/√(g D) as D/d → ∞, k, χ²/dof), `mcjs`'s own
-    limit against C_∞, and each model's RMS error across D/d without → with the size term (Beverloo has it in its
-    formula)."""
-    head = ["DEM sweep", "D/d", "C_∞", "k", "χ²/dof", "mcjs at D/d → ∞",
+    """Per sweep and half-angle: the D/d range, Beverloo's fit (C_∞ = V/√(g D) as D/d → ∞, k, χ²/dof), each
+    continuum model's own limit against C_∞, and each model's RMS error across D/d without → with the size term
+    (Beverloo has it in its formula)."""
+    head = ["DEM sweep", "D/d", "C_∞", "k", "χ²/dof", "continuum models at D/d → ∞, vs C_∞",
             *(f"{MODEL_NAMES[m]} RMS %" for m in MODEL_NAMES)]
     lines = ["| " + " | ".join(head) + " |", "|---" * len(head) + "|"]
     for row in rows:
         ratios = [p["outlet_ratio"] for p in row["points"]]
-        mcjs = row["continuum_limits"]["mcjs"]
-        limit = ("n/a" if mcjs["value"] is None else f"{mcjs['value']:.3f}"
-                 + ("" if mcjs["relative_difference"] is None else f" ({100 * mcjs['relative_difference']:+.0f} %)"))
+        limit = ", ".join(f"{MODEL_NAMES[m]} {_relative(row['continuum_limits'][m])}" for m in CONTINUUM)
         chi2 = "n/a" if row["reduced_chi_squared"] is None else f"{row['reduced_chi_squared']:.1f}"
         errors = [_before_after(m, row["model_errors"][m]) for m in MODEL_NAMES]
         lines.append(f"| {_name(row)} | {min(ratios):g}–{max(ratios):g} | "
