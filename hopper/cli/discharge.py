@@ -89,7 +89,7 @@ def discharge_evidence_command(summaries, output, markdown, fits, points_out, as
             check_output(path, what=what)
     check_not_inputs([path for path in (output, points_out) if path], list(summaries), "--output/--points-out")
     found = sweeps(tuple(summaries))
-    rows = [row for s in found for row in evidence_rows(s)]
+    rows = [row for s in found for row in evidence_rows(s)] if output or not fits else []  # --fits alone: not needed
     if points_out:
         write_text(points_out, points_csv(found), "points CSV")
     if output:
