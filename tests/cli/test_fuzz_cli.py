@@ -1,5 +1,7 @@
 """Fuzz every quick command with hostile option values (hypothesis): the answer is a result (exit 0) or one line on
 stderr with exit status 2 — never a traceback, an internal error (exit 1) or a NaN in the output."""
+import contextlib
+
 import click
 from click.testing import CliRunner
 from hypothesis import HealthCheck, given, settings, strategies as st
@@ -59,9 +61,8 @@ def invocations(draw):
 def test_every_answer_is_a_result_or_one_line(args, tmp_path):
     (tmp_path / "binary.csv").write_bytes(bytes(range(256)))
     argv = [a.replace("{tmp}", str(tmp_path)) for a in args]
-    runner = CliRunner()
-    with runner.isolated_filesystem(temp_dir=tmp_path):  # an output named like a number lands here, not in the tree
-        result = runner.invoke(main, argv)
+    with contextlib.chdir(tmp_path):  # an output named like a number lands here, not in the tree
+        result = CliRunner().invoke(main, argv)
     assert result.exit_code in (0, 2), (argv, result.exit_code, result.stderr, result.exception)
     assert "Traceback" not in result.output and "internal error" not in result.stderr, argv
     if result.exit_code == 2:
