@@ -47,7 +47,7 @@ def size_factor(m: int, outlet: float, particle_diameter: float, k: float) -> fl
     return effective_fraction(outlet, particle_diameter, k) ** (m + 1.5)
 
 
-def describe(particle_diameter: float | None, k: float, geometry: str = "cone") -> str:
+def describe(particle_diameter: float | None, k: float, geometry: str) -> str:
     """What the result says about its size term: D − k·d for a cone's outlet diameter, B − k·d for a wedge's
     (a slot's) width."""
     if particle_diameter is None:
