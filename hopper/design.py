@@ -13,10 +13,11 @@ Model choice, per question:
   (hopper.stress.jenike_chart, §3.5) with the reading error, undetermined outside the charts. A flat
   bottom (half-angle 90°) always holds a stagnant zone: funnel flow.
 * discharge: the closed forms (hour-glass, Johanson, Beverloo) and `mcjs` (the radial field with inertia, a few ms),
-  in mass flow; in funnel flow only Beverloo, whose flat-bottom form holds there; none where the particles cannot
-  pass the outlet (≤ k d) or are not denser than the fluid. It leads with the recommended one, the model with the
-  smallest measured error against the DEM evidence for the scene, with its band (hopper.flow.recommend), whose rate
-  the regime checks take.
+  in mass flow; in funnel flow only Beverloo (its Rose–Tanaka factor is 1, the flat-bottom form, once the wall is
+  flatter than the stagnant zone); none where the particles cannot pass the outlet (≤ k d) or are not denser than
+  the fluid. It leads with the recommended one, the model with the smallest measured error against the DEM evidence
+  for the scene (in the flow pattern the DEM found there, where a sweep measured it), with its band
+  (hopper.flow.recommend), whose rate the regime checks take; the outlet and regime steps qualify it (`qualified`).
 * wall loads: the radial field, the slice method and Janssen (hopper.stress.walls); Janssen alone for a flat bottom
   or funnel flow; a wall-friction table's φ_w at the stress the loads act at (WallFriction.at_load).
 * outlet: Jenike's design (hopper.outlet.design) against arching in mass flow, against ratholes in funnel flow.
@@ -278,6 +279,7 @@ def discharge(scene: DesignScene, pattern: str, uncertain: bool = False) -> Disc
                                                   phi_w=m.wall_angle, half_angle=half, outlet=h.outlet,
                                                   density=m.bulk_density, particle_diameter=m.particle_diameter,
                                                   annulus_k=m.annulus_k)
+    model = ", ".join(models_for(recommendation.flow_pattern))
     rates = [r.mass_flow_rate_kg_s for r in found if r.applies]
     spread = max(rates) / min(rates) if len(rates) > 1 else None
     reasons = {r.reason for r in found}
@@ -432,10 +434,36 @@ def run_design(scene: DesignScene, progress=None) -> Design:
     if a["regime"]:
         say("regime")
         design.steps["regime"] = _timed("regime", lambda: regime(scene, velocity))
+    if isinstance(design.steps.get("discharge"), Discharge):
+        design.steps["discharge"] = qualified(scene, design.steps["discharge"], design.steps.get("outlet"),
+                                              design.steps.get("regime"))
     if a["dem"]:
         say("DEM")
         design.steps["dem"] = _timed("dem", lambda: dem(scene))
     return design
+
+
+def qualified(scene: DesignScene, step: Discharge, outlet_step, regime_step) -> Discharge:
+    """The discharge step with what the outlet and regime steps say of its rates: an outlet narrower than the
+    minimum outlet against arching gives no discharge until the arch is broken; a failed regime check puts the
+    flow outside the DEM evidence (no interstitial fluid, quasi-static), on which the band rests."""
+    notes = []
+    if isinstance(outlet_step, Outlet) and outlet_step.design.min_outlet is not None \
+            and scene.hopper.outlet < outlet_step.design.min_outlet:
+        notes.append(f"the outlet step finds that the outlet {scene.hopper.outlet:g} m arches (minimum outlet "
+                     f"{outlet_step.design.min_outlet:.4g} m): no discharge until the arch is broken; the rates are "
+                     "those of an outlet that flows")
+    if isinstance(regime_step, Regime) and regime_step.status == ANSWERED:
+        from hopper.regime import FLUID_CONSEQUENCE
+
+        if not regime_step.trusted:
+            notes.append(f"the regime step finds {', '.join(c.replace('_', ' ') for c in regime_step.failed)} "
+                         "failing: the DEM evidence of the band is quasi-static and without interstitial fluid, so "
+                         "the band does not hold here (the regime step says how to read the rate)")
+        elif any(c.verdict == "caution" and FLUID_CONSEQUENCE in c.consequence for c in regime_step.checks):
+            notes.append("the regime step finds the interstitial fluid partly in play: the DEM evidence of the band "
+                         "has no fluid, so read the rate and its band as an upper bound")
+    return replace(step, qualifiers=tuple(notes)) if notes else step
 
 
 def dem(scene: DesignScene) -> Dem:
@@ -509,13 +537,14 @@ def _discharge_lines(r: Discharge, geometry: str) -> list[str]:
     parts = [f"{x.model} {x.mass_flow_rate_kg_s:.4g} {unit} ({symbol} = {x.dimensionless_discharge:.3f})"
              if x.applies else f"{x.model}: does not apply" for x in r.results]
     spread = f"; spread ×{r.spread:.2f} (largest over smallest)" if r.spread is not None else ""
+    from hopper.flow.recommend import format_band
+
     rec, out = r.recommendation, []
     if rec is not None and rec.model is not None:
-        lo, hi = rec.band
-        out.append(f"recommended {rec.model} {rec.mass_flow_rate:.4g} {unit}, band {lo:.4g}–{hi:.4g} {unit} "
-                   f"(± {100 * rec.relative_error:.1f} %): {rec.reason}")
+        out.append(f"recommended {format_band(rec, unit)}: {rec.reason}"
+                   + (f"; flow pattern read: {rec.flow_pattern}, {rec.dem_flow_pattern}" if rec.dem_flow_pattern else ""))
     out.append(f"no rate: {r.reason}" if r.reason else "; ".join(parts) + spread)
-    return out + [f"caveat: {c}" for c in dict.fromkeys(c for x in r.results for c in x.caveats)]
+    return out + [f"caveat: {c}" for c in dict.fromkeys([*r.qualifiers, *(c for x in r.results for c in x.caveats)])]
 
 
 def _wall_loads_text(r: WallLoads) -> str:

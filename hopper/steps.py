@@ -114,7 +114,8 @@ class FlowPattern(StepResult):
 class Discharge(StepResult):
     """Every discharge model's result (hopper.flow.discharge.DischargeResult), the spread of their rates (largest
     over smallest), the recommendation (hopper.flow.recommend.Recommendation; None when no model is run), why no
-    model gives a rate (None when one does), and the flow pattern the models assume. The outcome's error is the
+    model gives a rate (None when one does), the flow pattern the models assume, and what later steps say of the
+    rates (`qualifiers`: an outlet that arches, a regime the evidence does not hold in). The outcome's error is the
     recommended rate's relative error."""
 
     outcome: Outcome
@@ -123,6 +124,7 @@ class Discharge(StepResult):
     spread: float | None
     reason: str | None
     assumed: AssumedPattern | None = None
+    qualifiers: tuple[str, ...] = ()
 
     @property
     def chosen(self) -> DischargeResult | None:
@@ -136,7 +138,8 @@ class Discharge(StepResult):
         rec = self.recommendation
         return {**self._head(), "recommended": None if rec is None else rec.to_dict(),
                 "results": [{**r.to_dict(), "status": applies_status(r.applies)} for r in self.results],
-                "spread": self.spread, "reason": self.reason, **_assumed(self.assumed)}
+                "spread": self.spread, "reason": self.reason, "qualifiers": list(self.qualifiers),
+                **_assumed(self.assumed)}
 
 
 @dataclass(frozen=True)

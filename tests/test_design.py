@@ -5,6 +5,7 @@ import math
 import json
 import pathlib
 import re
+import tomllib
 
 import pytest
 from click.testing import CliRunner
@@ -98,6 +99,24 @@ def test_regime_checks_switch_for_a_fine_powder_in_air():
     fine["material"]["particle_diameter"] = 3e-5
     fine = _verdicts(fine)
     assert coarse["bagnold_number"] == "ok" and fine["bagnold_number"] == "fails"
+
+
+def test_the_later_steps_qualify_the_discharge_rate():
+    """Found in review: the cohesive powder's design sized its outlet against arching (minimum 0.152 m) yet gave a
+    rate and a band for a 0.05 m outlet; a fine powder in air's viscous regime kept its band. The discharge step now
+    carries what the outlet and regime steps say; coarse beads in a wide outlet carry nothing."""
+    arching = tomllib.loads((pathlib.Path(__file__).parent.parent / "examples/design-cohesive-powder.toml").read_text())
+    arching["hopper"]["outlet"] = 0.05
+    design = run_design(scene_from_dict(arching))
+    assert design.steps["outlet"].design.min_outlet > 0.05
+    notes = design.steps["discharge"].to_dict()["qualifiers"]
+    assert notes[0].startswith("the outlet step finds that the outlet 0.05 m arches") and "bagnold number" in notes[1]
+    assert any(text == f"caveat: {notes[0]}" for _, text in summary_lines(design))
+    fine = copy.deepcopy(BEADS)
+    fine["material"]["particle_diameter"] = 3e-4  # the Bagnold number between the viscous and the inertial regime
+    assert _verdicts(fine)["bagnold_number"] == "caution"
+    assert "upper bound" in run_design(scene_from_dict(fine)).steps["discharge"].qualifiers[0]
+    assert run_design(scene_from_dict(BEADS)).steps["discharge"].qualifiers == ()
 
 
 CONTACT = {"stiffness": 1e6, "friction": 0.5}
@@ -449,8 +468,8 @@ def test_the_discharge_step_leads_with_the_recommended_rate_whose_velocity_the_r
     chosen = next(x for x in r.results if x.model == rec.model)
     assert rec.mass_flow_rate == chosen.mass_flow_rate_kg_s and rec.covered
     lo, hi = rec.band
-    assert lo == pytest.approx(rec.mass_flow_rate * (1 - rec.relative_error))
-    assert hi == pytest.approx(rec.mass_flow_rate * (1 + rec.relative_error))
+    assert lo == pytest.approx(rec.mass_flow_rate / (1 + rec.relative_error))
+    assert hi == pytest.approx(rec.mass_flow_rate / (1 - rec.relative_error))
     assert r.outcome.error == rec.relative_error
     area = math.pi * d.scene.hopper.outlet ** 2 / 4
     assert d.steps["regime"].outlet_velocity == pytest.approx(chosen.volumetric_flow_rate_m3_s / area)

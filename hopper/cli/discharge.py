@@ -18,6 +18,18 @@ def flow_pattern_of(geometry: str, phi: float, phi_w: float, half_angle: float, 
     return flow_pattern(scene)
 
 
+def no_rate(results) -> None:
+    """NotApplicable (exit 2, `hopper --help`) when no model of `results` gives a rate, with their reasons."""
+    from hopper.errors import NotApplicable
+
+    if not any(r.applies for r in results):
+        by_reason: dict[str, list[str]] = {}
+        for r in results:
+            by_reason.setdefault(r.reason, []).append(r.model)
+        raise NotApplicable("no discharge rate: " + "; ".join(f"{', '.join(models)}: {reason}"
+                                                              for reason, models in by_reason.items()))
+
+
 @main.command("discharge")
 @opt.CASE
 @opt.OUTLET
@@ -48,17 +60,19 @@ def discharge_command(geometry, phi, phi_w, half_angle, outlet, density, particl
         check_inputs(geometry, phi, phi_w, half_angle)  # before the flow pattern, so that bad input names its option
         pattern = flow_pattern_of(geometry, phi, phi_w, half_angle, length("outlet", outlet), bulk_density(density))
         results, rec = recommended_discharge(pattern.flow_pattern, pattern.uncertain, **kwargs)
+        no_rate(results)
         data = {"recommended": rec.to_dict(), "results": [r.to_dict() for r in results],
                 "flow_pattern": pattern.flow_pattern, "flow_pattern_uncertain": pattern.uncertain,
                 "flow_pattern_model": pattern.model}
         unit = "kg/(s·m)" if plane else "kg/s"
         text = "\n".join([*format_recommendation(rec, unit),
                           f"flow pattern: {pattern.flow_pattern}" + (" (uncertain)" if pattern.uncertain else "")
-                          + f" [{pattern.model}]",
+                          + f" [{pattern.model}]" + (f": {pattern.reason}" if pattern.reason else ""),
                           format_results(results, {m["model"]: m["relative_error"] for m in rec.models})])
         emit(data, as_json, text, plane=plane)
         return
     results = discharge_all(**kwargs) if model == "all" else [discharge(model, **kwargs)]
+    no_rate(results)
     data = {"results": [r.to_dict() for r in results]} if model == "all" else results[0].to_dict()
     emit(data, as_json, format_results(results), plane=plane)
 

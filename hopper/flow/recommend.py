@@ -1,23 +1,28 @@
 """One recommended discharge rate with an error band, from the models' measured errors (docs/reference.md §4.9).
 
 The evidence is hopper/data/discharge_evidence.csv (hopper.crosscheck.evidence builds it): each model's relative RMS
-error against the DEM points of the cross-check sweeps (DEM results of this project's contact model, not
-experiments), per geometry, flow pattern, φ, half-angle range and D/d, without and with the size term. No published
-comparison is in it: none with an exact source was found (docs/reference.md §4.7).
+error e = (model − DEM)/DEM against the DEM points of the cross-check sweeps (DEM results of this project's contact
+model, not experiments), per geometry, flow pattern, φ, half-angle range and D/d, without and with the size term. No
+published comparison is in it: none with an exact source was found (docs/reference.md §4.7).
 
 The rule:
-1. The evidence rows that may apply: same geometry, same flow pattern (mass-flow rows for an undetermined pattern),
-   same size term (on, with the same k, when the particle diameter is given; off otherwise), and a measured error.
+1. The evidence rows that may apply: same geometry, same size term (on, with the same k, when the particle diameter
+   is given; off otherwise), a measured error, and the flow pattern the DEM found: where the rows of only one flow
+   pattern cover the scene (2.), the sweeps measured that pattern there, and it is read whatever the theory's
+   pattern; otherwise the theory's (mass-flow rows for an undetermined pattern).
 2. A row covers the scene when |φ − φ_row| ≤ PHI_TOLERANCE, |φ_w − φ_w,row| ≤ PHI_TOLERANCE, the half-angle lies in
-   the row's swept range widened by
-   HALF_ANGLE_TOLERANCE on each side, and D/d is within a factor RATIO_TOLERANCE of the row's (D/d unknown without
-   the particle diameter: never covered); an undetermined or uncertain flow pattern is never covered.
+   the row's swept range widened by HALF_ANGLE_TOLERANCE on each side, and D/d is within a factor RATIO_TOLERANCE of
+   the row's (D/d unknown without the particle diameter: never covered); a flow pattern that is undetermined or
+   uncertain in theory and not settled by the DEM (1.) is never covered.
 3. Covered: among the models that give a rate, the one with the smallest error, its error the largest over the rows
-   that cover the scene; band = rate × (1 ± error).
-4. Not covered: the model with the smallest error in the nearest rows (the smallest total excess beyond the
-   tolerances, each excess over its tolerance), and the band widened to the largest error that model shows in any
-   evidence row with the same size term (the worst it has been measured to do, anywhere), never narrower than the
-   nearest row's; the result says which dimension is outside.
+   that cover the scene.
+4. Not covered: each model's error widens to the largest it shows in any evidence row of the scene's regime (the
+   same geometry, flow pattern and size term: the worst it has been measured to do where it would be asked), never
+   below its error in the nearest rows (the smallest total excess beyond the tolerances, each excess over its
+   tolerance); the model with the smallest widened error is recommended; the result says which dimension is
+   outside.
+5. The band is the DEM's rate that the error allows: rate/(1 + error) to rate/(1 − error) (no upper bound for an
+   error of 100 % or more), a one-RMS band, not a confidence interval.
 """
 from __future__ import annotations
 
@@ -44,8 +49,8 @@ RATIO_TOLERANCE = 1.25
 (1 − 1.5 d/D)^(5/2) moves from 0.59 to 0.51 (D/d = 6.4) and 0.67 (D/d = 10) across it."""
 
 MODELS_BY_PATTERN = {"funnel": ("beverloo",)}
-"""The models asked in each flow pattern (all of MODELS otherwise): in funnel flow only Beverloo, whose flat-bottom
-form holds there (hopper.design)."""
+"""The models asked in each flow pattern (all of MODELS otherwise): in funnel flow only Beverloo, the flow over a
+stagnant zone (its Rose–Tanaka factor is 1, the flat-bottom form, once the wall is flatter than that zone; hopper.design)."""
 
 
 def models_for(flow_pattern: str) -> tuple[str, ...]:
@@ -114,8 +119,13 @@ class Scene:
     flow_pattern_uncertain: bool = False
 
 
+PATTERNS = ("mass", "funnel")
+"""The flow patterns the evidence holds rows for."""
+
+
 def outside(row: EvidenceRow, scene: Scene) -> tuple[list[str], float]:
-    """The dimensions of `scene` outside what `row` covers (text), and the total excess over the tolerances."""
+    """The dimensions of `scene` (material, half-angle, D/d, k) outside what `row` covers (text), and the total
+    excess over the tolerances."""
     why, excess = [], 0.0
     d_phi = abs(scene.phi - row.phi) - PHI_TOLERANCE
     if d_phi > 0:
@@ -131,48 +141,101 @@ def outside(row: EvidenceRow, scene: Scene) -> tuple[list[str], float]:
         why.append(f"half-angle {scene.half_angle:g}° (evidence {row.half_angle_min:g}–{row.half_angle_max:g}° "
                    f"± {HALF_ANGLE_TOLERANCE:g}°)")
         excess += d_angle / HALF_ANGLE_TOLERANCE
+    ratio = "D/d" if scene.geometry == "cone" else "B/d"
     if scene.outlet_over_diameter is None:
-        why.append("D/d unknown: the particle diameter is not given")
+        why.append(f"{ratio} unknown: the particle diameter is not given")
     else:
         d_ratio = abs(math.log(scene.outlet_over_diameter / row.outlet_over_diameter)) - math.log(RATIO_TOLERANCE)
         if d_ratio > 1e-12:
-            why.append(f"D/d = {scene.outlet_over_diameter:.3g} (evidence {row.outlet_over_diameter:.3g}, within a "
-                       f"factor {RATIO_TOLERANCE:g})")
+            r = row.outlet_over_diameter
+            why.append(f"{ratio} = {scene.outlet_over_diameter:.3g} (evidence {r:.3g}, covering "
+                       f"{r / RATIO_TOLERANCE:.3g}–{r * RATIO_TOLERANCE:.3g})")
             excess += d_ratio / math.log(RATIO_TOLERANCE)
     if scene.annulus_k is not None and row.annulus_k is not None and not math.isclose(scene.annulus_k, row.annulus_k):
         why.append(f"k = {scene.annulus_k:g} (evidence k = {row.annulus_k:g})")
-    if scene.flow_pattern not in ("mass", "funnel"):
-        why.append(f"flow pattern {scene.flow_pattern} (evidence: mass flow)")
-    elif scene.flow_pattern_uncertain:
-        why.append(f"flow pattern uncertain (evidence: {scene.flow_pattern} flow)")
     return why, excess
+
+
+def _applicable(evidence: Sequence[EvidenceRow], scene: Scene, pattern: str) -> list[EvidenceRow]:
+    """The rows of one flow pattern that may apply to `scene` (rule 1 but the pattern): same geometry and size term,
+    a measured error."""
+    state = "off" if scene.annulus_k is None else "on"
+    return [e for e in evidence if e.geometry == scene.geometry and e.flow_pattern == pattern
+            and e.size_term == state and e.rms_relative_error is not None]
+
+
+@dataclass(frozen=True)
+class EvidencePattern:
+    """The flow pattern whose rows the rule reads; whether that pattern is settled (by a certain theory, or by the
+    DEM where only its rows cover the scene), and what the DEM found when it differs from the theory (None
+    otherwise)."""
+
+    flow_pattern: str
+    settled: bool
+    dem_note: str | None
+
+
+def evidence_pattern(scene: Scene, evidence: Sequence[EvidenceRow]) -> EvidencePattern:
+    """Rule 1's flow pattern: where the rows of only one pattern cover the scene, the one the DEM sweeps measured
+    there; otherwise the theory's (scene.flow_pattern; "mass" for an undetermined one), settled only if the theory
+    is certain."""
+    theory = scene.flow_pattern
+    found = [p for p in PATTERNS if any(not outside(e, scene)[0] for e in _applicable(evidence, scene, p))]
+    if len(found) == 1:
+        certain = theory == found[0] and not scene.flow_pattern_uncertain
+        said = f"{theory}, uncertain" if scene.flow_pattern_uncertain else theory
+        return EvidencePattern(found[0], True, None if certain else
+                               f"the DEM sweeps found {found[0]} flow at this material, half-angle and "
+                               f"{'D/d' if scene.geometry == 'cone' else 'B/d'} (theory: {said})")
+    pattern = theory if theory in PATTERNS else "mass"
+    return EvidencePattern(pattern, theory in PATTERNS and not scene.flow_pattern_uncertain, None)
+
+
+def _pattern_outside(scene: Scene, read: EvidencePattern) -> list[str]:
+    """Rule 2's flow-pattern dimension: a pattern the theory leaves undetermined or uncertain and the DEM did not
+    settle."""
+    if read.settled:
+        return []
+    if scene.flow_pattern not in PATTERNS:
+        return [f"flow pattern {scene.flow_pattern} (evidence: mass flow)"]
+    return [f"flow pattern uncertain (evidence: {scene.flow_pattern} flow)"]
+
+
+def band(rate: float, error: float) -> tuple[float, float | None]:
+    """The DEM's rates a model's relative error e = (model − DEM)/DEM of at most `error` allows about the model's
+    `rate`: rate/(1 + error) to rate/(1 − error), None for the upper end when error ≥ 1 (rule 5)."""
+    return rate / (1.0 + error), rate / (1.0 - error) if error < 1.0 else None
 
 
 @dataclass(frozen=True)
 class Recommendation:
-    """The recommended rate (kg/s, per metre of slot for wedges) and its band (kg/s), the model and its relative
-    error (RMS against DEM), whether the evidence covers the scene (else which dimensions are outside), the rows it
-    rests on, and every model beside it with its rate and error."""
+    """The recommended rate (kg/s, per metre of slot for wedges) and its band (kg/s; an upper end of None: none), the
+    model and its relative error (RMS against DEM), whether the evidence covers the scene (else which dimensions are
+    outside), the rows it rests on, every model beside it with its rate and error, and the flow pattern whose rows
+    were read with what the DEM found there when it differs from the theory."""
 
     model: str | None
     dimensionless_discharge: float | None
     mass_flow_rate: float | None
     relative_error: float | None
-    band: tuple[float, float] | None
+    band: tuple[float, float | None] | None
     covered: bool
     outside: tuple[str, ...]
     evidence: tuple[EvidenceRow, ...]
     reason: str
     models: tuple[dict, ...]
     outlet_over_diameter: float | None = None
+    flow_pattern: str | None = None
+    dem_flow_pattern: str | None = None
 
     def to_dict(self) -> dict:
-        return {"model": self.model, "outlet_over_diameter": self.outlet_over_diameter, "dimensionless_discharge": self.dimensionless_discharge,
-                "mass_flow_rate": self.mass_flow_rate, "relative_error": self.relative_error,
-                "mass_flow_rate_band": list(self.band) if self.band else None, "covered": self.covered,
-                "outside": list(self.outside), "evidence": [r.to_dict() for r in self.evidence],
+        return {"model": self.model, "outlet_over_diameter": self.outlet_over_diameter,
+                "dimensionless_discharge": self.dimensionless_discharge, "mass_flow_rate": self.mass_flow_rate,
+                "relative_error": self.relative_error, "mass_flow_rate_band": list(self.band) if self.band else None,
+                "covered": self.covered, "outside": list(self.outside), "evidence_flow_pattern": self.flow_pattern,
+                "dem_flow_pattern": self.dem_flow_pattern, "evidence": [r.to_dict() for r in self.evidence],
                 "reason": self.reason, "models": list(self.models),
-                "tolerances": {"phi": PHI_TOLERANCE, "half_angle": HALF_ANGLE_TOLERANCE,
+                "tolerances": {"phi": PHI_TOLERANCE, "phi_w": PHI_TOLERANCE, "half_angle": HALF_ANGLE_TOLERANCE,
                                "outlet_over_diameter": RATIO_TOLERANCE}}
 
 
@@ -187,70 +250,83 @@ def scene_of(results: Sequence, flow_pattern: str, uncertain: bool = False) -> S
 
 def recommend(results: Sequence, flow_pattern: str, uncertain: bool = False,
               evidence: Sequence[EvidenceRow] | None = None) -> Recommendation:
-    """The rule of the module docstring over DischargeResults of one hopper (hopper.flow.discharge)."""
+    """The rule of the module docstring over DischargeResults of one hopper (hopper.flow.discharge); only the
+    results of the models the read flow pattern asks (`models_for`) count."""
     evidence = read_evidence() if evidence is None else tuple(evidence)
     scene = scene_of(results, flow_pattern, uncertain)
-    state = "off" if scene.annulus_k is None else "on"
-    pattern = flow_pattern if flow_pattern in ("mass", "funnel") else "mass"
-    rows = [e for e in evidence if e.geometry == scene.geometry and e.flow_pattern == pattern
-            and e.size_term == state and e.rms_relative_error is not None]
+    read = evidence_pattern(scene, evidence)
+    pattern = read.flow_pattern
+    rows = _applicable(evidence, scene, pattern)
+    pattern_dims = _pattern_outside(scene, read)
     judged = {id(e): outside(e, scene) for e in rows}
-    covering = [e for e in rows if not judged[id(e)][0]]
+    covering = [] if pattern_dims else [e for e in rows if not judged[id(e)][0]]
+    results = [r for r in results if r.model in models_for(pattern)]
     applying = {r.model: r for r in results if r.applies}
+    asked = [m for m in applying if any(e.model == m for e in rows)]
     if covering:
         used = covering
+        error_of = {m: max(e.rms_relative_error for e in used if e.model == m) for m in asked
+                    if any(e.model == m for e in used)}
     else:
         nearest = min((judged[id(e)][1] for e in rows if e.model in applying), default=None)
         used = [e for e in rows if judged[id(e)][1] == nearest]
-    error_of = {m: max(e.rms_relative_error for e in used if e.model == m) for m in applying if any(e.model == m for e in used)}
+        error_of = {m: max(e.rms_relative_error for e in rows if e.model == m) for m in asked}  # ⊇ the nearest rows
     models = tuple({"model": r.model, "mass_flow_rate": r.mass_flow_rate_kg_s, "relative_error": error_of.get(r.model),
                     "reason": r.reason if not r.applies else None if r.model in error_of else
                     "no evidence row for this model in this regime"} for r in results)
+    common = dict(outlet_over_diameter=scene.outlet_over_diameter, flow_pattern=pattern, dem_flow_pattern=read.dem_note)
     if not applying or not error_of:
         why = ("no model gives a rate" if not applying else
-               f"no evidence for any model that gives a rate ({scene.geometry}, {pattern} flow, size term {state})")
-        return Recommendation(None, None, None, None, None, False, (), tuple(used), why, models,
-                              scene.outlet_over_diameter)
+               f"no evidence for any model that gives a rate ({scene.geometry}, {pattern} flow, size term "
+               f"{'off' if scene.annulus_k is None else 'on'})")
+        return Recommendation(None, None, None, None, None, False, (), tuple(used), why, models, **common)
     best = min(error_of, key=lambda m: (error_of[m], MODELS.index(m)))
     chosen = applying[best]
-    evidence_used = tuple(e for e in used if e.model == best)
     error = error_of[best]
-    dims = () if covering else tuple(dict.fromkeys(w for e in evidence_used for w in judged[id(e)][0]))
+    evidence_used = tuple(e for e in used if e.model == best) or tuple(
+        e for e in rows if e.model == best and e.rms_relative_error == error)
     if covering:
         reason = (f"{best}: the smallest measured error (RMS {100 * error:.1f} % against DEM points) among the models "
                   f"that give a rate, in the evidence covering this scene")
+        dims = ()
     else:
-        worst = max(e.rms_relative_error for e in evidence if e.model == best and e.size_term == state and e.rms_relative_error is not None)
-        reason = (f"outside the evidence ({'; '.join(dims)}): {best} has the smallest error in the nearest evidence "
-                  f"(RMS {100 * error:.1f} %), and the band is widened to the largest error it shows in any evidence "
-                  f"row, {100 * max(worst, error):.1f} %")
-        error = max(worst, error)
+        dims = tuple(dict.fromkeys([*pattern_dims, *(w for e in evidence_used for w in judged[id(e)][0])]))
+        reason = (f"outside the evidence ({'; '.join(dims)}): each model's error is widened to the largest it shows in "
+                  f"the {scene.geometry} {pattern}-flow evidence, and {best}'s is the smallest, {100 * error:.1f} %")
     rate = chosen.mass_flow_rate_kg_s
-    return Recommendation(best, chosen.dimensionless_discharge, rate, error, (max(rate * (1 - error), 0.0),
-                                                                            rate * (1 + error)),
-                          bool(covering), dims, evidence_used, reason, models, scene.outlet_over_diameter)
+    return Recommendation(best, chosen.dimensionless_discharge, rate, error, band(rate, error), bool(covering), dims,
+                          evidence_used, reason, models, **common)
 
 
 def recommended_discharge(flow_pattern: str, uncertain: bool = False, *, checked: bool = False,
                           **kwargs) -> tuple[list, Recommendation]:
-    """The models of this flow pattern (`models_for`) on one hopper (hopper.flow.discharge.discharge's keywords) and
-    the recommendation among them; `checked`: the inputs are already checked (a design scene's), so they go to
+    """The models of the flow pattern the evidence reads (`evidence_pattern`: the DEM's where it settles it, else
+    `flow_pattern`; `models_for`) on one hopper (hopper.flow.discharge.discharge's keywords) and the recommendation
+    among them; `checked`: the inputs are already checked (a design scene's), so they go to
     hopper.flow.discharge.discharge_checked unchecked again."""
     from hopper.flow.discharge import discharge, discharge_checked
 
     run = discharge_checked if checked else discharge
-    results = [run(model, **kwargs) for model in models_for(flow_pattern)]
-    return results, recommend(results, flow_pattern, uncertain)
+    every = [run(model, **kwargs) for model in MODELS]
+    rec = recommend(every, flow_pattern, uncertain)
+    return [r for r in every if r.model in models_for(rec.flow_pattern)], rec
+
+
+def format_band(rec: Recommendation, unit: str) -> str:
+    """The recommended rate and its band in words: "beverloo 1.838 kg/s, band 1.783–1.897 kg/s (RMS error 3.1 %)"."""
+    lo, hi = rec.band
+    span = f"band {lo:.4g}–{hi:.4g} {unit}" if hi is not None else f"band from {lo:.4g} {unit}, no upper end"
+    return f"{rec.model} {rec.mass_flow_rate:.4g} {unit}, {span} (RMS error {100 * rec.relative_error:.1f} %)"
 
 
 def format_recommendation(rec, unit: str) -> list[str]:
     """The recommended rate, its band and what it rests on (hopper.flow.recommend.Recommendation), as text lines."""
     if rec.model is None:
         return [f"recommended: none ({rec.reason})"]
-    lo, hi = rec.band
-    lines = [f"recommended: {rec.model} {rec.mass_flow_rate:.4g} {unit}, band {lo:.4g}–{hi:.4g} {unit} "
-             f"(± {100 * rec.relative_error:.1f} %)" + ("" if rec.covered else ", outside the evidence"),
+    lines = [f"recommended: {format_band(rec, unit)}" + ("" if rec.covered else ", outside the evidence"),
              f"  {rec.reason}"]
+    if rec.dem_flow_pattern:
+        lines.append(f"  flow pattern read: {rec.flow_pattern}, {rec.dem_flow_pattern}")
     lines += [f"  evidence: {e.kind}, {e.flow_pattern} flow, {e.points_scored} point{'s' * (e.points_scored != 1)}, RMS "
               f"{100 * e.rms_relative_error:.1f} %: {e.source}" for e in rec.evidence]
     return lines

@@ -75,10 +75,18 @@ def test_all_models_are_listed_and_non_applicable_models_say_so():
     assert set(data) == {"mcjs", "hourglass", "johanson", "beverloo"}
     assert data["mcjs"]["dimensionless_discharge"] is None and "mass-flow limit" in data["mcjs"]["reason"]
     assert data["beverloo"]["dimensionless_discharge"] > 0  # the default particle diameter, 2.3 mm
-    no_size = json.loads(run("--outlet", "0.05", "--model", "beverloo", "--particle-diameter", "0.05",
-                             "--json").output)
-    assert no_size["dimensionless_discharge"] is None and "not wider than k·d" in no_size["reason"]
     assert data["hourglass"]["dimensionless_discharge"] > 0
+
+
+@pytest.mark.parametrize("model", ["beverloo", "all", "recommended"])
+def test_no_rate_is_no_answer(model):
+    """Found in review: a hopper no model gives a rate for printed "recommended: none" and exited 0, where
+    `hopper --help` promises 2 for no answer: now one line naming the models and why, exit 2."""
+    result = run("--outlet", "0.05", "--model", model, "--particle-diameter", "0.05", "--json")
+    assert result.exit_code == 2 and result.stdout == ""
+    line = result.stderr.strip()
+    assert "\n" not in line and line.startswith("hopper: error: no discharge rate: ")
+    assert "beverloo" in line and "not wider than k·d" in line
 
 
 def test_wedge_rates_are_per_metre_and_text_output():

@@ -3,7 +3,7 @@ on made-up evidence rows (so that the rule, not the data, is tested) and on the 
 import pytest
 
 from hopper.flow.discharge import discharge
-from hopper.flow.recommend import (HALF_ANGLE_TOLERANCE, PHI_TOLERANCE, EvidenceRow, format_recommendation,
+from hopper.flow.recommend import (HALF_ANGLE_TOLERANCE, PHI_TOLERANCE, EvidenceRow, band, format_recommendation,
                                    read_evidence, recommend, recommended_discharge)
 
 
@@ -30,7 +30,7 @@ def test_inside_the_evidence_the_smallest_error_wins_and_sets_the_band():
     johanson = next(r for r in found if r.model == "johanson")
     assert rec.covered and rec.outside == () and rec.model == "johanson" and rec.relative_error == 0.10
     assert rec.mass_flow_rate == johanson.mass_flow_rate_kg_s
-    assert rec.band == pytest.approx((0.9 * johanson.mass_flow_rate_kg_s, 1.1 * johanson.mass_flow_rate_kg_s))
+    assert rec.band == pytest.approx((johanson.mass_flow_rate_kg_s / 1.1, johanson.mass_flow_rate_kg_s / 0.9))
     assert [e.model for e in rec.evidence] == ["johanson"]
     errors = {m["model"]: m["relative_error"] for m in rec.models}
     assert errors == {"mcjs": 0.30, "hourglass": 0.50, "johanson": 0.10, "beverloo": 0.20}
@@ -63,15 +63,29 @@ def test_a_wall_friction_outside_the_evidence_is_not_covered():
     assert not far.covered and far.outside[0].startswith("φ_w = 22°")
 
 
-def test_outside_the_evidence_the_nearest_rows_pick_and_the_band_widens():
-    """D/d = 16: outside by a factor 2; the nearest rows (φ = 30°) pick johanson, and its band widens to the largest
-    error johanson shows in any row with the size term (0.40 at φ = 45°)."""
+def test_the_band_is_the_dem_rate_the_error_allows():
+    """e = (model − DEM)/DEM: a DEM rate with e = +error or −error is the band's lower or upper end; from an error of
+    100 % on (a model twice the DEM's rate or more) the DEM rate has no upper bound."""
+    rate, error = 2.0, 0.25
+    lo, hi = band(rate, error)
+    assert (rate - lo) / lo == pytest.approx(error) and (rate - hi) / hi == pytest.approx(-error)
+    assert band(rate, 1.2) == (pytest.approx(rate / 2.2), None)
+
+
+def test_outside_the_evidence_each_model_widens_to_its_worst_in_the_regime_and_the_smallest_wins():
+    """D/d = 16: outside by a factor 2. In the cone mass-flow rows with the size term mcjs is at worst 0.9,
+    johanson 0.4, beverloo 0.2 and the hour-glass 0.5, so beverloo is recommended at 0.2, although johanson has
+    the smallest error (0.1) in the nearest rows (φ = 30°): it was 0.4 off elsewhere. The funnel-flow row (beverloo
+    0.35) is another regime and widens nothing here."""
     rec = recommend(results(outlet=0.048), "mass", evidence=EVIDENCE)
-    assert not rec.covered and rec.model == "johanson" and rec.relative_error == 0.40
-    assert rec.outside == ("D/d = 16 (evidence 8, within a factor 1.25)",) and "widened" in rec.reason
-    near_45 = recommend(results(phi=41.0), "mass", evidence=EVIDENCE)  # nearer the φ = 45° rows: beverloo 0.05 there,
-    assert not near_45.covered and near_45.model == "beverloo"  # widened to its worst anywhere, the funnel row's
-    assert near_45.relative_error == 0.35 and [e.phi for e in near_45.evidence] == [45.0]
+    assert not rec.covered and rec.model == "beverloo" and rec.relative_error == 0.20
+    assert rec.outside == ("D/d = 16 (evidence 8, covering 6.4–10)",) and "widened" in rec.reason
+    assert {m["model"]: m["relative_error"] for m in rec.models} == {"mcjs": 0.9, "hourglass": 0.5, "johanson": 0.4,
+                                                                     "beverloo": 0.2}
+    assert [e.phi for e in rec.evidence] == [30.0]  # the nearest row of the model recommended
+    near_45 = recommend(results(phi=41.0), "mass", evidence=EVIDENCE)  # nearer the φ = 45° rows
+    assert not near_45.covered and near_45.model == "beverloo" and near_45.relative_error == 0.20
+    assert [e.phi for e in near_45.evidence] == [45.0]
 
 
 def test_without_the_particle_diameter_the_size_free_rows_answer_and_never_cover():
@@ -81,13 +95,36 @@ def test_without_the_particle_diameter_the_size_free_rows_answer_and_never_cover
     assert [e.size_term for e in rec.evidence] == ["off"]
 
 
-def test_funnel_flow_uses_funnel_rows_and_an_undetermined_pattern_is_never_covered():
+def test_funnel_flow_uses_funnel_rows():
     funnel = recommend(results(half_angle=45.0, models=("beverloo",)), "funnel", evidence=EVIDENCE)
     assert funnel.covered and funnel.model == "beverloo" and funnel.relative_error == 0.35
-    undetermined = recommend(results(), "undetermined", evidence=EVIDENCE)
+    assert funnel.dem_flow_pattern is None and funnel.flow_pattern == "funnel"
+
+
+def test_where_only_one_patterns_rows_cover_the_dem_decides_the_pattern():
+    """The made-up sweep at φ = 30° measured mass flow at 10–30° and funnel flow at 40–50°: at 45° its funnel rows
+    are read whatever the theory says (mass, undetermined, or uncertain), only the funnel-flow model counts, and the
+    result says what the DEM found; at 20° an uncertain mass flow is settled by the mass-flow rows."""
+    for theory, uncertain in (("mass", False), ("undetermined", False), ("funnel", True)):
+        rec = recommend(results(half_angle=45.0), theory, uncertain, evidence=EVIDENCE)
+        assert rec.covered and rec.flow_pattern == "funnel" and rec.model == "beverloo" and rec.relative_error == 0.35
+        assert [m["model"] for m in rec.models] == ["beverloo"]
+        if (theory, uncertain) != ("funnel", False):
+            assert rec.dem_flow_pattern.startswith("the DEM sweeps found funnel flow")
+    settled = recommend(results(), "mass", uncertain=True, evidence=EVIDENCE)
+    assert settled.covered and settled.model == "johanson" and "uncertain" in settled.dem_flow_pattern
+    assert recommend(results(half_angle=20.0), "funnel", evidence=EVIDENCE).flow_pattern == "mass"
+
+
+def test_a_pattern_neither_theory_nor_the_dem_settles_is_never_covered():
+    """Undetermined at φ = 38° (no row within 2.5°), and uncertain where both patterns' rows cover (a made-up
+    funnel row from 30°): widened like any scene outside."""
+    undetermined = recommend(results(phi=38.0), "undetermined", evidence=EVIDENCE)
     assert not undetermined.covered and "flow pattern undetermined" in undetermined.outside[0]
-    uncertain = recommend(results(), "mass", uncertain=True, evidence=EVIDENCE)
-    assert not uncertain.covered and uncertain.relative_error == 0.40  # widened like any scene outside
+    both = [*EVIDENCE, row("beverloo", 0.3, pattern="funnel", angles=(30.0, 50.0))]
+    uncertain = recommend(results(half_angle=30.0), "mass", uncertain=True, evidence=both)
+    assert not uncertain.covered and uncertain.outside == ("flow pattern uncertain (evidence: mass flow)",)
+    assert recommend(results(half_angle=30.0), "mass", evidence=both).covered  # a certain theory picks among both
 
 
 def test_a_users_k_is_outside_evidence_measured_with_k_1_5():
@@ -107,10 +144,13 @@ def test_the_recommendation_as_text_gives_the_band_and_says_when_outside():
     inside = recommend(results(), "mass", evidence=EVIDENCE)
     lo, hi = inside.band
     first = format_recommendation(inside, "kg/s")[0]
-    assert first == (f"recommended: johanson {inside.mass_flow_rate:.4g} kg/s, band {lo:.4g}–{hi:.4g} kg/s (± 10.0 %)")
+    assert first == (f"recommended: johanson {inside.mass_flow_rate:.4g} kg/s, band {lo:.4g}–{hi:.4g} kg/s "
+                     "(RMS error 10.0 %)")
     outside = format_recommendation(recommend(results(outlet=0.048), "mass", evidence=EVIDENCE), "kg/s")
-    assert outside[0].endswith("(± 40.0 %), outside the evidence") and "widened" in outside[1]
-    assert outside[2].startswith("  evidence: DEM, mass flow, 5 points, RMS 10.0 %: synthetic")
+    assert outside[0].endswith("(RMS error 20.0 %), outside the evidence") and "widened" in outside[1]
+    assert outside[2].startswith("  evidence: DEM, mass flow, 5 points, RMS 20.0 %: synthetic")
+    wide = format_recommendation(recommend(results(outlet=0.048), "mass", evidence=[row("mcjs", 1.5)]), "kg/s")
+    assert "no upper end (RMS error 150.0 %)" in wide[0]
 
 
 def test_the_package_evidence_on_its_own_sweeps():
@@ -126,3 +166,18 @@ def test_the_package_evidence_on_its_own_sweeps():
     assert soft.covered and soft.model == "beverloo" and soft.relative_error == pytest.approx(0.0875, abs=5e-4)
     assert hard.covered and hard.model == "johanson" and hard.relative_error == pytest.approx(0.0906, abs=5e-4)
     assert all("crosscheck" in e.source for e in soft.evidence + hard.evidence)
+
+
+def test_the_package_evidence_reads_the_pattern_the_dem_found():
+    """Found in review: the φ = 23.6° cone at 40° and D/d = 8 is mass flow by the radial field's existence limit
+    (no Jenike chart below φ = 25°), but the DEM found funnel flow there (index 0.18); the 3D slot material at 45°
+    is funnel flow by Jenike's plane-flow chart, and the DEM found mass flow at 30–65°. Each reads the rows of what
+    the DEM found, covered. Regression pins of docs/crosscheck.md's evidence table."""
+    _, cone = recommended_discharge("mass", phi=23.56, phi_w=14.82, half_angle=40.0, outlet=0.0184,
+                                    particle_diameter=0.0023)
+    assert cone.covered and cone.flow_pattern == "funnel" and cone.model == "beverloo"
+    assert cone.relative_error == pytest.approx(0.058, abs=5e-4) and "(theory: mass)" in cone.dem_flow_pattern
+    _, slot = recommended_discharge("funnel", geometry="wedge", phi=36.04, phi_w=16.7, half_angle=45.0,
+                                    outlet=0.0184, particle_diameter=0.0023)
+    assert slot.covered and slot.flow_pattern == "mass" and slot.model == "johanson"
+    assert slot.relative_error == pytest.approx(0.136, abs=5e-4) and "(theory: funnel)" in slot.dem_flow_pattern
