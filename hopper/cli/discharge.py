@@ -42,10 +42,12 @@ def no_rate(results) -> None:
 @opt.JSON
 def discharge_command(geometry, phi, phi_w, half_angle, outlet, density, particle_diameter, annulus_k, model,
                       as_json):
-    """Discharge rate of a mass-flow hopper: V/sqrt(g d_o), kg/s and m³/s (per metre of slot for a wedge).
+    """Discharge rate of a hopper: V/√(g d_o), kg/s and m³/s (per metre of slot for a wedge).
 
     By default the recommended rate: the model with the smallest measured error against the DEM evidence for this
-    hopper's flow pattern, geometry and D/d, with its error band, the others beside it (docs/reference.md §4.9).
+    hopper's flow pattern (the one the DEM found, where a sweep measured it), geometry and D/d, with the band of DEM
+    rates that error allows, the others beside it (docs/reference.md §4.9); in funnel flow only Beverloo answers.
+    No model gives a rate: exit 2, saying why.
     Defaults are the glass beads of Nguyen et al.'s comparison (phi = 25°, phi_w = 15°) in a 20° cone.
     """
     from hopper.flow.discharge import check_inputs, discharge, discharge_all, format_results

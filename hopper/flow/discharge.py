@@ -258,13 +258,13 @@ def format_results(results: list[DischargeResult], errors: dict | None = None) -
     """What `hopper discharge` prints: a small text table of DischargeResults (with each model's measured error where `errors` gives it); a model
     that does not apply shows its reason; the size term each used, once."""
     r0 = results[0]
-    per = " per metre of slot" if r0.geometry == "wedge" else ""
-    symbol = "V/sqrt(g d_o)" if r0.geometry == "cone" else "V/sqrt(g B)"
+    cone = r0.geometry == "cone"
+    symbol = "V/√(g d_o)" if cone else "V/√(g B)"
     lines = [
-        f"{r0.geometry}, phi = {r0.phi_deg:g}°, phi_w = {r0.phi_w_deg:g}°, half-angle = {r0.half_angle_deg:g}°, "
-        f"outlet = {r0.outlet_m:g} m, density = {r0.density_kg_m3:g} kg/m³, particle diameter = "
-        + (f"{r0.particle_diameter_m:g} m" if r0.particle_diameter_m is not None else "not given"),
-        f"{'model':<10} {symbol:>14} {'kg/s' + per:>12} {'m³/s' if r0.geometry == 'cone' else 'm²/s':>12}"
+        f"{r0.geometry}{'' if cone else ' (rates per metre of slot)'}, φ = {r0.phi_deg:g}°, φ_w = {r0.phi_w_deg:g}°, "
+        f"half-angle = {r0.half_angle_deg:g}°, outlet = {r0.outlet_m:g} m, ρ_b = {r0.density_kg_m3:g} kg/m³, particle "
+        "diameter = " + (f"{r0.particle_diameter_m:g} m" if r0.particle_diameter_m is not None else "not given"),
+        f"{'model':<10} {symbol:>14} {'kg/s' if cone else 'kg/(s·m)':>12} {'m³/s' if cone else 'm²/s':>12}"
         + (f" {'error (RMS vs DEM)':>19}" if errors is not None else ""),
     ]
     reasons = {r.reason for r in results}

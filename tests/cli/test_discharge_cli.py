@@ -92,7 +92,7 @@ def test_no_rate_is_no_answer(model):
 def test_wedge_rates_are_per_metre_and_text_output():
     result = run("--geometry", "wedge", "--outlet", "0.03", "--model", "all", "--particle-diameter", "0.002")
     assert result.exit_code == 0
-    assert "per metre of slot" in result.output and "V/sqrt(g B)" in result.output
+    assert "per metre of slot" in result.output and "V/√(g B)" in result.output and "kg/(s·m)" in result.output
 
 
 @pytest.mark.parametrize("args", [
