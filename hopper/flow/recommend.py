@@ -9,7 +9,8 @@ The rule:
 1. The evidence rows that may apply: same geometry, same size term (on, with the same k, when the particle diameter
    is given; off otherwise), a measured error, and the flow pattern the DEM found: where the rows of only one flow
    pattern cover the scene (2.), the sweeps measured that pattern there, and it is read whatever the theory's
-   pattern; otherwise the theory's (mass-flow rows for an undetermined pattern).
+   pattern; for a pattern the theory leaves undetermined and no row covers, that of the nearest rows; otherwise the
+   theory's (mass-flow rows for an undetermined pattern).
 2. A row covers the scene when |φ − φ_row| ≤ PHI_TOLERANCE, |φ_w − φ_w,row| ≤ PHI_TOLERANCE, the half-angle lies in
    the row's swept range widened by HALF_ANGLE_TOLERANCE on each side, and D/d is within a factor RATIO_TOLERANCE of
    the row's (D/d unknown without the particle diameter: never covered); a flow pattern that is undetermined or
@@ -177,8 +178,9 @@ class EvidencePattern:
 
 def evidence_pattern(scene: Scene, evidence: Sequence[EvidenceRow]) -> EvidencePattern:
     """Rule 1's flow pattern: where the rows of only one pattern cover the scene, the one the DEM sweeps measured
-    there; otherwise the theory's (scene.flow_pattern; "mass" for an undetermined one), settled only if the theory
-    is certain."""
+    there; an undetermined theory where no row covers: the pattern of the nearest rows (unsettled); otherwise the
+    theory's (scene.flow_pattern; "mass" for an undetermined one, where both patterns cover), settled only if the
+    theory is certain."""
     theory = scene.flow_pattern
     found = [p for p in PATTERNS if any(not outside(e, scene)[0] for e in _applicable(evidence, scene, p))]
     if len(found) == 1:
@@ -187,6 +189,12 @@ def evidence_pattern(scene: Scene, evidence: Sequence[EvidenceRow]) -> EvidenceP
         return EvidencePattern(found[0], True, None if certain else
                                f"the DEM sweeps found {found[0]} flow at this material, half-angle and "
                                f"{'D/d' if scene.geometry == 'cone' else 'B/d'} (theory: {said})")
+    if theory not in PATTERNS and not found:  # undetermined, nothing covers: the nearest rows' pattern
+        rows = [e for p in PATTERNS for e in _applicable(evidence, scene, p)]
+        if rows:
+            nearest = min(rows, key=lambda e: (outside(e, scene)[1], PATTERNS.index(e.flow_pattern)))
+            return EvidencePattern(nearest.flow_pattern, False, f"the nearest DEM sweep points are in "
+                                   f"{nearest.flow_pattern} flow (theory: {theory})")
     pattern = theory if theory in PATTERNS else "mass"
     return EvidencePattern(pattern, theory in PATTERNS and not scene.flow_pattern_uncertain, None)
 
@@ -197,8 +205,8 @@ def _pattern_outside(scene: Scene, read: EvidencePattern) -> list[str]:
     if read.settled:
         return []
     if scene.flow_pattern not in PATTERNS:
-        return [f"flow pattern {scene.flow_pattern} (evidence: mass flow)"]
-    return [f"flow pattern uncertain (evidence: {scene.flow_pattern} flow)"]
+        return [f"flow pattern {scene.flow_pattern} (evidence: {read.flow_pattern} flow)"]
+    return [f"flow pattern uncertain (evidence: {read.flow_pattern} flow)"]
 
 
 def band(rate: float, error: float) -> tuple[float, float | None]:

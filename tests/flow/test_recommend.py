@@ -120,7 +120,11 @@ def test_a_pattern_neither_theory_nor_the_dem_settles_is_never_covered():
     """Undetermined at φ = 38° (no row within 2.5°), and uncertain where both patterns' rows cover (a made-up
     funnel row from 30°): widened like any scene outside."""
     undetermined = recommend(results(phi=38.0), "undetermined", evidence=EVIDENCE)
-    assert not undetermined.covered and "flow pattern undetermined" in undetermined.outside[0]
+    assert not undetermined.covered and undetermined.outside[0] == "flow pattern undetermined (evidence: mass flow)"
+    steep = recommend(results(phi=38.0, half_angle=50.0), "undetermined", evidence=EVIDENCE)  # nearest: funnel rows
+    assert not steep.covered and steep.flow_pattern == "funnel" and steep.model == "beverloo"
+    assert steep.outside[0] == "flow pattern undetermined (evidence: funnel flow)"
+    assert "nearest DEM sweep points are in funnel flow" in steep.dem_flow_pattern
     both = [*EVIDENCE, row("beverloo", 0.3, pattern="funnel", angles=(30.0, 50.0))]
     uncertain = recommend(results(half_angle=30.0), "mass", uncertain=True, evidence=both)
     assert not uncertain.covered and uncertain.outside == ("flow pattern uncertain (evidence: mass flow)",)
