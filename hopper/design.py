@@ -417,7 +417,8 @@ def run_design(scene: DesignScene, progress=None) -> Design:
     velocity = None
     if a["discharge"]:
         say("discharge")
-        step = design.steps["discharge"] = assuming(_timed("discharge", lambda: discharge(scene, pattern, uncertain)))
+        step = design.steps["discharge"] = read_pattern(
+            assuming(_timed("discharge", lambda: discharge(scene, pattern, uncertain))))
         velocity = _outlet_velocity(scene, step)
     for name, wanted, run in (("wall_loads", a["wall_loads"], lambda: wall_loads(scene, pattern)),
                               ("outlet", a["outlet"], lambda: outlet(scene, pattern))):
@@ -443,10 +444,22 @@ def run_design(scene: DesignScene, progress=None) -> Design:
     return design
 
 
+def read_pattern(step):
+    """The discharge step with the flow pattern its models took: the one the DEM evidence read where it differs from
+    the flow-pattern step's (hopper.flow.recommend.evidence_pattern)."""
+    rec = step.recommendation if isinstance(step, Discharge) else None
+    if rec is None or rec.dem_flow_pattern is None:
+        return step
+    return replace(step, assumed=AssumedPattern(rec.flow_pattern, f"the DEM evidence: {rec.dem_flow_pattern}"))
+
+
 def qualified(scene: DesignScene, step: Discharge, outlet_step, regime_step) -> Discharge:
     """The discharge step with what the outlet and regime steps say of its rates: an outlet narrower than the
     minimum outlet against arching gives no discharge until the arch is broken; a failed regime check puts the
-    flow outside the DEM evidence (no interstitial fluid, quasi-static), on which the band rests."""
+    flow outside the DEM evidence (no interstitial fluid, quasi-static), on which the band rests. A step without a
+    rate is left as it is."""
+    if step.status != ANSWERED:
+        return step
     notes = []
     if isinstance(outlet_step, Outlet) and outlet_step.design.min_outlet is not None \
             and scene.hopper.outlet < outlet_step.design.min_outlet:

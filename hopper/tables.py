@@ -274,8 +274,11 @@ def discharge_table(half_angles, phi_ws, phi: float, model: str = "mcjs", geomet
     check_size(half_angles, phi_ws, "discharge")
     _check_wall_frictions(phi_ws)
     values = _grid(half_angles, phi_ws, cell)
+    size = ("" if particle_diameter is None or outlet is None else
+            f", {'D' if geometry == 'cone' else 'B'}/d = {outlet / particle_diameter:.3g} (outlet {outlet:g} m, "
+            f"d = {particle_diameter:g} m, size term k = {annulus_k:g})")
     return Table(
-        f"Dimensionless discharge, {model}, {geometry}, phi = {phi:g}°", "half_angle_deg", "phi_w_deg",
+        f"Dimensionless discharge, {model}, {geometry}, phi = {phi:g}°{size}", "half_angle_deg", "phi_w_deg",
         tuple(half_angles), tuple(phi_ws), values,
         ("V/sqrt(g d_o)" if geometry == "cone" else "V/sqrt(g B)") + f"; {MISSING}: the model does not apply",
         {"model": model, "geometry": geometry, "phi": phi, "outlet": outlet, "particle_diameter": particle_diameter,

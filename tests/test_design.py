@@ -117,6 +117,22 @@ def test_the_later_steps_qualify_the_discharge_rate():
     assert _verdicts(fine)["bagnold_number"] == "caution"
     assert "upper bound" in run_design(scene_from_dict(fine)).steps["discharge"].qualifiers[0]
     assert run_design(scene_from_dict(BEADS)).steps["discharge"].qualifiers == ()
+    floating = copy.deepcopy(arching)
+    floating["material"].update(particle_density=1000.0, bulk_density=600.0)
+    floating["fluid"] = {"density": 1000.0, "viscosity": 1e-3}  # as dense as water: no rate, nothing to qualify
+    assert run_design(scene_from_dict(floating)).steps["discharge"].to_dict()["qualifiers"] == []
+
+
+def test_the_discharge_step_says_which_flow_pattern_its_models_took():
+    """A 60° wedge of the discs' material (φ = 17.1°, below Jenike's plane-flow charts: undetermined in theory),
+    where the DEM sweep found funnel flow: Beverloo alone answers, and the step's flow pattern says so."""
+    data = {"material": {"phi": 17.14, "phi_w": 15.11, "bulk_density": 1520.0, "particle_diameter": 0.0023},
+            "hopper": {"geometry": "wedge", "half_angle": 60.0, "outlet": 0.0184}}
+    design = run_design(scene_from_dict(data))
+    assert design.steps["flow_pattern"].flow_pattern == "undetermined"
+    step = design.steps["discharge"].to_dict()
+    assert [r["model"] for r in step["results"]] == ["beverloo"] and step["flow_pattern"] == "funnel"
+    assert step["flow_pattern_source"].startswith("the DEM evidence: the DEM sweeps found funnel flow")
 
 
 CONTACT = {"stiffness": 1e6, "friction": 0.5}
@@ -599,26 +615,31 @@ def test_a_step_whose_solver_fails_says_so_and_the_design_goes_on(monkeypatch):
 
 def test_a_flow_pattern_whose_solver_fails_is_undetermined_not_mass_flow(monkeypatch):
     """The criteria beside the radial-field limit raise SolverFailure (the built-in φ = 25° beads take that path):
-    the flow pattern is not assumed to be mass flow; the steps after it take "undetermined" and say so."""
+    the flow pattern is not assumed to be mass flow; the wall loads take "undetermined" and say so. The discharge
+    reads the mass flow the DEM found at the beads' material, 20° and D/d = 21.7 (the 20° cone's outlet sweep), and
+    says that is where it came from."""
     from hopper.stress import criteria
 
     monkeypatch.setattr(criteria, "mass_flow_criteria", _fails)
     d = run_design(default_scene())
     assert d.steps["flow_pattern"].status == "failed"
-    assert d.steps["discharge"].assumed.flow_pattern == "undetermined"
     assert "undetermined" in d.steps["wall_loads"].assumed.source
-    assert d.to_dict()["discharge"]["flow_pattern"] == "undetermined"
+    assert d.steps["wall_loads"].assumed.flow_pattern == "undetermined"
+    discharge = d.to_dict()["discharge"]
+    assert discharge["flow_pattern"] == "mass" and "(theory: undetermined)" in discharge["flow_pattern_source"]
 
 
 def test_a_model_that_does_not_apply_is_not_applicable_beside_those_that_answer():
-    """φ = 25°, φ_w = 15°, a 45° cone with the pattern undetermined (every model runs): mcjs does not apply (the
-    field's velocity vanishes inside the hopper), the closed forms answer, so the step answers."""
+    """φ = 25°, φ_w = 15°, a 45° cone taken as mass flow (every model runs; D/d = 50 is beyond every sweep, so the DEM
+    settles no pattern): mcjs does not apply (the field's velocity vanishes inside the hopper), the closed forms
+    answer, so the step answers."""
     from hopper import design
 
     scene = scene_from_dict({"material": {"phi": 25.0, "phi_w": 15.0, "bulk_density": 1500.0,
                                           "particle_diameter": 0.002},
                              "hopper": {"geometry": "cone", "half_angle": 45.0, "outlet": 0.1}})
-    step = design.discharge(scene, "undetermined")
+    step = design.discharge(scene, "mass")
+    assert step.recommendation.dem_flow_pattern is None
     statuses = {r["model"]: r["status"] for r in step.to_dict()["results"]}
     assert statuses["mcjs"] == "not_applicable" and statuses["beverloo"] == "answered"
     assert step.status == "answered" and step.chosen.model != "mcjs"

@@ -6,15 +6,15 @@ model, not experiments), per geometry, flow pattern, φ, half-angle range and D/
 published comparison is in it: none with an exact source was found (docs/reference.md §4.7).
 
 The rule:
-1. The evidence rows that may apply: same geometry, same size term (on, with the same k, when the particle diameter
-   is given; off otherwise), a measured error, and the flow pattern the DEM found: where the rows of only one flow
-   pattern cover the scene (2.), the sweeps measured that pattern there, and it is read whatever the theory's
-   pattern; for a pattern the theory leaves undetermined and no row covers, that of the nearest rows; otherwise the
-   theory's (mass-flow rows for an undetermined pattern).
+1. The evidence rows that may apply: same geometry, same size term (on when the particle diameter is given, off
+   otherwise), a measured error of a model that gives a rate, and the flow pattern the DEM found: where the rows of
+   only one flow pattern cover the scene (2., k aside), the sweeps measured that pattern there, and it is read
+   whatever the theory's pattern; for a pattern the theory leaves undetermined and no row covers, that of the
+   nearest rows; otherwise the theory's (mass-flow rows for an undetermined pattern).
 2. A row covers the scene when |φ − φ_row| ≤ PHI_TOLERANCE, |φ_w − φ_w,row| ≤ PHI_TOLERANCE, the half-angle lies in
-   the row's swept range widened by HALF_ANGLE_TOLERANCE on each side, and D/d is within a factor RATIO_TOLERANCE of
-   the row's (D/d unknown without the particle diameter: never covered); a flow pattern that is undetermined or
-   uncertain in theory and not settled by the DEM (1.) is never covered.
+   the row's swept range widened by HALF_ANGLE_TOLERANCE on each side, D/d is within a factor RATIO_TOLERANCE of the
+   row's (D/d unknown without the particle diameter: never covered) and k is the row's; a flow pattern that is
+   undetermined or uncertain in theory and not settled by the DEM (1.) is never covered.
 3. Covered: among the models that give a rate, the one with the smallest error, its error the largest over the rows
    that cover the scene.
 4. Not covered: each model's error widens to the largest it shows in any evidence row of the scene's regime (the
@@ -32,7 +32,7 @@ import functools
 import importlib.resources
 import io
 import math
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from dataclasses import asdict, dataclass
 
 from hopper.flow import MODELS
@@ -124,9 +124,9 @@ PATTERNS = ("mass", "funnel")
 """The flow patterns the evidence holds rows for."""
 
 
-def outside(row: EvidenceRow, scene: Scene) -> tuple[list[str], float]:
-    """The dimensions of `scene` (material, half-angle, D/d, k) outside what `row` covers (text), and the total
-    excess over the tolerances."""
+def outside(row: EvidenceRow, scene: Scene, with_k: bool = True) -> tuple[list[str], float]:
+    """The dimensions of `scene` (material, half-angle, D/d and, `with_k`, the size term's k) outside what `row`
+    covers (text), and the total excess over the tolerances."""
     why, excess = [], 0.0
     d_phi = abs(scene.phi - row.phi) - PHI_TOLERANCE
     if d_phi > 0:
@@ -152,7 +152,8 @@ def outside(row: EvidenceRow, scene: Scene) -> tuple[list[str], float]:
             why.append(f"{ratio} = {scene.outlet_over_diameter:.3g} (evidence {r:.3g}, covering "
                        f"{r / RATIO_TOLERANCE:.3g}–{r * RATIO_TOLERANCE:.3g})")
             excess += d_ratio / math.log(RATIO_TOLERANCE)
-    if scene.annulus_k is not None and row.annulus_k is not None and not math.isclose(scene.annulus_k, row.annulus_k):
+    if with_k and scene.annulus_k is not None and row.annulus_k is not None \
+            and not math.isclose(scene.annulus_k, row.annulus_k):
         why.append(f"k = {scene.annulus_k:g} (evidence k = {row.annulus_k:g})")
     return why, excess
 
@@ -176,13 +177,15 @@ class EvidencePattern:
     dem_note: str | None
 
 
-def evidence_pattern(scene: Scene, evidence: Sequence[EvidenceRow]) -> EvidencePattern:
-    """Rule 1's flow pattern: where the rows of only one pattern cover the scene, the one the DEM sweeps measured
-    there; an undetermined theory where no row covers: the pattern of the nearest rows (unsettled); otherwise the
-    theory's (scene.flow_pattern; "mass" for an undetermined one, where both patterns cover), settled only if the
-    theory is certain."""
+def evidence_pattern(scene: Scene, evidence: Sequence[EvidenceRow],
+                     answering: Collection[str] = MODELS) -> EvidencePattern:
+    """Rule 1's flow pattern: where the rows of only one pattern cover the scene (k aside: the size term is in the
+    models' rates, not in the flow the DEM saw), the one the DEM sweeps measured there; an undetermined theory where
+    no row covers: the pattern of the nearest rows of a model in `answering` (those that give a rate; unsettled);
+    otherwise the theory's (scene.flow_pattern; "mass" for an undetermined one), settled only if the theory is
+    certain."""
     theory = scene.flow_pattern
-    found = [p for p in PATTERNS if any(not outside(e, scene)[0] for e in _applicable(evidence, scene, p))]
+    found = [p for p in PATTERNS if any(not outside(e, scene, with_k=False)[0] for e in _applicable(evidence, scene, p))]
     if len(found) == 1:
         certain = theory == found[0] and not scene.flow_pattern_uncertain
         said = f"{theory}, uncertain" if scene.flow_pattern_uncertain else theory
@@ -190,7 +193,8 @@ def evidence_pattern(scene: Scene, evidence: Sequence[EvidenceRow]) -> EvidenceP
                                f"the DEM sweeps found {found[0]} flow at this material, half-angle and "
                                f"{'D/d' if scene.geometry == 'cone' else 'B/d'} (theory: {said})")
     if theory not in PATTERNS and not found:  # undetermined, nothing covers: the nearest rows' pattern
-        rows = [e for p in PATTERNS for e in _applicable(evidence, scene, p)]
+        rows = [e for p in PATTERNS for e in _applicable(evidence, scene, p)
+                if e.model in answering and e.model in models_for(p)]
         if rows:
             nearest = min(rows, key=lambda e: (outside(e, scene)[1], PATTERNS.index(e.flow_pattern)))
             return EvidencePattern(nearest.flow_pattern, False, f"the nearest DEM sweep points are in "
@@ -262,26 +266,31 @@ def recommend(results: Sequence, flow_pattern: str, uncertain: bool = False,
     results of the models the read flow pattern asks (`models_for`) count."""
     evidence = read_evidence() if evidence is None else tuple(evidence)
     scene = scene_of(results, flow_pattern, uncertain)
-    read = evidence_pattern(scene, evidence)
+    read = evidence_pattern(scene, evidence, {r.model for r in results if r.applies})
     pattern = read.flow_pattern
-    rows = _applicable(evidence, scene, pattern)
+    results = [r for r in results if r.model in models_for(pattern)]
+    applying = {r.model: r for r in results if r.applies}
+    rows = [e for e in _applicable(evidence, scene, pattern) if e.model in applying]
     pattern_dims = _pattern_outside(scene, read)
     judged = {id(e): outside(e, scene) for e in rows}
     covering = [] if pattern_dims else [e for e in rows if not judged[id(e)][0]]
-    results = [r for r in results if r.model in models_for(pattern)]
-    applying = {r.model: r for r in results if r.applies}
-    asked = [m for m in applying if any(e.model == m for e in rows)]
     if covering:
         used = covering
-        error_of = {m: max(e.rms_relative_error for e in used if e.model == m) for m in asked
+        error_of = {m: max(e.rms_relative_error for e in used if e.model == m) for m in applying
                     if any(e.model == m for e in used)}
     else:
-        nearest = min((judged[id(e)][1] for e in rows if e.model in applying), default=None)
+        nearest = min((judged[id(e)][1] for e in rows), default=None)
         used = [e for e in rows if judged[id(e)][1] == nearest]
-        error_of = {m: max(e.rms_relative_error for e in rows if e.model == m) for m in asked}  # ⊇ the nearest rows
+        error_of = {m: max(e.rms_relative_error for e in rows if e.model == m) for m in applying
+                    if any(e.model == m for e in rows)}  # the regime's worst ⊇ the nearest rows
+
+    def no_error(model: str) -> str:
+        return ("no evidence row covering this scene for this model" if any(e.model == model for e in rows) else
+                "no evidence row for this model in this regime")
+
     models = tuple({"model": r.model, "mass_flow_rate": r.mass_flow_rate_kg_s, "relative_error": error_of.get(r.model),
-                    "reason": r.reason if not r.applies else None if r.model in error_of else
-                    "no evidence row for this model in this regime"} for r in results)
+                    "reason": r.reason if not r.applies else None if r.model in error_of else no_error(r.model)}
+                   for r in results)
     common = dict(outlet_over_diameter=scene.outlet_over_diameter, flow_pattern=pattern, dem_flow_pattern=read.dem_note)
     if not applying or not error_of:
         why = ("no model gives a rate" if not applying else
@@ -291,14 +300,15 @@ def recommend(results: Sequence, flow_pattern: str, uncertain: bool = False,
     best = min(error_of, key=lambda m: (error_of[m], MODELS.index(m)))
     chosen = applying[best]
     error = error_of[best]
-    evidence_used = tuple(e for e in used if e.model == best) or tuple(
-        e for e in rows if e.model == best and e.rms_relative_error == error)
+    setting = next(e for e in rows if e.model == best and e.rms_relative_error == error)  # the row its error is
+    near = [e for e in used if e.model == best]
+    evidence_used = tuple(dict.fromkeys([*near, setting]))
     if covering:
         reason = (f"{best}: the smallest measured error (RMS {100 * error:.1f} % against DEM points) among the models "
                   f"that give a rate, in the evidence covering this scene")
         dims = ()
     else:
-        dims = tuple(dict.fromkeys([*pattern_dims, *(w for e in evidence_used for w in judged[id(e)][0])]))
+        dims = tuple(dict.fromkeys([*pattern_dims, *(w for e in near or [setting] for w in judged[id(e)][0])]))
         reason = (f"outside the evidence ({'; '.join(dims)}): each model's error is widened to the largest it shows in "
                   f"the {scene.geometry} {pattern}-flow evidence, and {best}'s is the smallest, {100 * error:.1f} %")
     rate = chosen.mass_flow_rate_kg_s

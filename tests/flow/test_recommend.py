@@ -70,6 +70,7 @@ def test_the_band_is_the_dem_rate_the_error_allows():
     lo, hi = band(rate, error)
     assert (rate - lo) / lo == pytest.approx(error) and (rate - hi) / hi == pytest.approx(-error)
     assert band(rate, 1.2) == (pytest.approx(rate / 2.2), None)
+    assert band(rate, 1.0) == (rate / 2.0, None) and band(rate, 0.0) == (rate, rate)
 
 
 def test_outside_the_evidence_each_model_widens_to_its_worst_in_the_regime_and_the_smallest_wins():
@@ -85,7 +86,27 @@ def test_outside_the_evidence_each_model_widens_to_its_worst_in_the_regime_and_t
     assert [e.phi for e in rec.evidence] == [30.0]  # the nearest row of the model recommended
     near_45 = recommend(results(phi=41.0), "mass", evidence=EVIDENCE)  # nearer the φ = 45° rows
     assert not near_45.covered and near_45.model == "beverloo" and near_45.relative_error == 0.20
-    assert [e.phi for e in near_45.evidence] == [45.0]
+    assert [e.phi for e in near_45.evidence] == [45.0, 30.0]  # the nearest row, then the one that sets the error
+
+
+def test_rows_of_another_geometry_or_size_term_widen_nothing():
+    """The widening stays in the regime: a wedge row and a size-free row far worse than any cone row with the size
+    term leave the cone's widened errors as they were; the size-free row widens the scene without a diameter."""
+    bad = [*EVIDENCE, row("beverloo", 0.95, geometry="wedge"), row("mcjs", 0.95, geometry="wedge"),
+           row("johanson", 0.99, size="off")]
+    rec = recommend(results(outlet=0.048), "mass", evidence=bad)
+    assert rec.model == "beverloo" and rec.relative_error == 0.20
+    no_d = recommend(results(d=None, models=("mcjs", "johanson")), "mass", evidence=bad)
+    assert no_d.model == "johanson" and no_d.relative_error == 0.99 and not no_d.covered
+
+
+def test_covering_rows_of_models_that_give_no_rate_cover_nothing():
+    """Found in review: an mcjs row covering the scene, where only johanson gives a rate, made the scene 'covered'
+    with no model to recommend; johanson's own (farther) row answers, widened."""
+    found = [discharge("johanson", phi=30.0, phi_w=15.0, half_angle=20.0, outlet=0.024, particle_diameter=0.003)]
+    rec = recommend(found, "mass", evidence=[row("mcjs", 0.3), row("johanson", 0.2, phi=45.0)])
+    assert rec.model == "johanson" and rec.relative_error == 0.2 and not rec.covered
+    assert rec.outside == ("φ = 30° (evidence 45.0° ± 2.5°)",) and [e.model for e in rec.evidence] == ["johanson"]
 
 
 def test_without_the_particle_diameter_the_size_free_rows_answer_and_never_cover():
@@ -129,6 +150,21 @@ def test_a_pattern_neither_theory_nor_the_dem_settles_is_never_covered():
     uncertain = recommend(results(half_angle=30.0), "mass", uncertain=True, evidence=both)
     assert not uncertain.covered and uncertain.outside == ("flow pattern uncertain (evidence: mass flow)",)
     assert recommend(results(half_angle=30.0), "mass", evidence=both).covered  # a certain theory picks among both
+    neither = recommend(results(half_angle=30.0), "undetermined", evidence=both)
+    assert not neither.covered and neither.outside == ("flow pattern undetermined (evidence: mass flow)",)
+
+
+def test_the_pattern_read_ignores_k_and_needs_a_model_that_answers():
+    """Found in review: a user's k (a term in the models' rates) kept the DEM from settling the pattern it saw; and
+    an undetermined pattern without a particle diameter read the nearest funnel rows, where only Beverloo (which
+    needs the diameter) answers, and gave no rate."""
+    found = [discharge(m, phi=30.0, phi_w=15.0, half_angle=45.0, outlet=0.024, particle_diameter=0.003, annulus_k=1.2)
+             for m in ("mcjs", "johanson", "beverloo")]
+    rec = recommend(found, "mass", evidence=EVIDENCE)
+    assert rec.flow_pattern == "funnel" and rec.model == "beverloo" and not rec.covered
+    assert rec.outside == ("k = 1.2 (evidence k = 1.5)",)
+    no_d = recommend(results(d=None, half_angle=36.0, models=("mcjs", "johanson")), "undetermined", evidence=EVIDENCE)
+    assert no_d.flow_pattern == "mass" and no_d.model == "johanson"
 
 
 def test_a_users_k_is_outside_evidence_measured_with_k_1_5():
