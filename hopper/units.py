@@ -90,7 +90,7 @@ UNITS: dict[str, str | tuple[str, ...]] = {
     "outlet_stress": DIMENSIONLESS, "flowability": DIMENSIONLESS, "flow_function_points": "kPa",
     "flow_function_source": TEXT, "wall_friction_points": TEXT, "consolidation_stress": "kPa", "critical_stress": "kPa",
     "critical_consolidation_stress": "kPa", "min_outlet": "m", "min_outlet_reason": TEXT, "rathole_diameter": "m",
-    "rathole_diameter_reason": TEXT, "rathole_lower_bound": "m", "rathole_upper_bound": "m",
+    "rathole_diameter_reason": TEXT, "rathole_lower_bound": "m", "rathole_upper_bound": "m", "rathole_diameter_at_least": "m",
     "rathole_consolidation_stress": "kPa", "rathole_function": DIMENSIONLESS, "rathole_flow_factor": DIMENSIONLESS,
     "time_after_field": "s", "chart_points_with_values": DIMENSIONLESS,
     # ------------------------------------------------------------------ design (hopper design)

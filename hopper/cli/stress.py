@@ -11,17 +11,29 @@ def _limit_line(field) -> tuple[dict, str]:
     from hopper.errors import HopperError
     from hopper.stress.limits import critical_half_angle
 
-    if field.geometry != "cone":
-        reason = "no plane-flow mass-flow limit from the radial field"
-        return {"mass_flow_limit": None, "margin": None, "mass_flow_limit_reason": reason}, reason
+    if field.geometry != "cone":  # Jenike's plane-flow line instead (docs/reference.md §3.3, §3.5)
+        chart, text = _chart_limit(field.phi, field.phi_w, "wedge")
+        if chart is None:
+            reason = f"no plane-flow mass-flow limit from the radial field, and Jenike's plane-flow chart: {text}"
+            return {"mass_flow_limit": None, "margin": None, "mass_flow_limit_reason": reason}, reason
+        limit = chart["critical_half_angle"]
+        margin = limit - field.half_angle
+        return ({"mass_flow_limit": limit, "margin": margin},
+                f"mass-flow limit (Jenike's plane-flow chart; the radial field gives none): {text}; this hopper is "
+                + (f"{margin:.2f}° inside it" if margin >= 0 else f"{-margin:.2f}° beyond it: funnel flow"))
     try:
         limit = critical_half_angle(field.phi, field.phi_w)
     except HopperError as exc:
         return {"mass_flow_limit": None, "margin": None, "mass_flow_limit_reason": str(exc)}, str(exc)
     margin = limit - field.half_angle
-    return ({"mass_flow_limit": limit, "margin": margin},
-            f"mass-flow limit (largest half-angle with a radial field): {limit:.2f}°; this hopper is {margin:.2f}° "
+    data = {"mass_flow_limit": limit, "margin": margin}
+    text = (f"mass-flow limit (largest half-angle with a radial field): {limit:.2f}°; this hopper is {margin:.2f}° "
             "inside it")
+    spread, _ = _criteria_spread(field.phi, field.phi_w, data)
+    if spread is not None and field.half_angle >= spread[0]:
+        text += (f", but not below every criterion: the mass-flow criteria spread over {spread[0]:.2f}°–"
+                 f"{spread[1]:.2f}° (hopper critical-angle), so its flow pattern is uncertain")
+    return data, text
 
 
 @main.command("stress")
@@ -113,7 +125,34 @@ def critical_angle(geometry: str, phi: float, phi_w: float, as_json: bool) -> No
     except HopperError as exc:
         data.update(velocity_limit=None, velocity_limit_reason=str(exc))
         lines.append(f"  velocity profile: {exc}")
+    if geometry == "cone":
+        lines.append(_spread_line(phi, phi_w, data))
     emit(data, as_json, "\n".join(lines))
+
+
+def _criteria_spread(phi: float, phi_w: float, data: dict) -> tuple[tuple[float, float] | None, str]:
+    """The spread of the cone's mass-flow criteria (hopper.stress.criteria; added to `data`), or None, and why not."""
+    from hopper.errors import HopperError
+    from hopper.stress.criteria import mass_flow_criteria
+
+    try:
+        criteria = mass_flow_criteria(phi, phi_w)
+    except HopperError as exc:
+        data.update(limit_spread=None, limit_spread_reason=str(exc))
+        return None, str(exc)
+    data.update({k: v for k, v in criteria.to_dict().items() if v is not None or k != "limit_spread_reason"})
+    return criteria.spread, data.get("limit_spread_reason") or ""
+
+
+def _spread_line(phi: float, phi_w: float, data: dict) -> str:
+    """The spread of the criteria as `hopper design` reads it: below its smallest value every criterion gives mass
+    flow, inside it the flow pattern is uncertain."""
+    spread, why = _criteria_spread(phi, phi_w, data)
+    if spread is None:
+        return f"  spread of the criteria: none — {why}"
+    return (f"  spread of the criteria: {spread[0]:.2f}°–{spread[1]:.2f}°: every criterion gives mass flow below "
+            f"{spread[0]:.2f}°, and a half-angle inside the spread has an uncertain flow pattern (hopper design; "
+            "docs/reference.md §3.6)")
 
 
 def _chart_limit(phi: float, phi_w: float, geometry: str) -> tuple[dict | None, str]:

@@ -231,6 +231,7 @@ def outlet_design_checked(phi: float, wall: WallFriction, half_angle: float, geo
         return None if isinstance(found, NoRadialField) else found.flow_factor
 
     first = wall.points[0][0] if wall.points else 0.0
+    plane = _plane_flow_limit(phi, wall.at(first), half_angle) if geometry == "wedge" else ()
     if isinstance(factor(wall.at(first)), NoRadialField):
         raise NoRadialField(f"{factor(wall.at(first))}: the flow factor of mass flow is not defined there, the hopper "
                             "discharges in funnel flow (size its outlet against ratholes: flow pattern funnel)")
@@ -243,8 +244,8 @@ def outlet_design_checked(phi: float, wall: WallFriction, half_angle: float, geo
         return OutletDesign(**common, flow_factor=ff_at(first), flow_factor_reason=None, critical_point=None,
                             min_outlet=None, min_outlet_reason=str(exc), rathole_diameter=None,
                             rathole_diameter_reason="mass flow: the whole contents move, no rathole forms",
-                            caveats=factor(wall.at(first)).caveats)
-    caveats = [*factor(wall.at(cp.consolidation_stress)).caveats, *cp.caveats]  # those of the answer only
+                            caveats=(*factor(wall.at(first)).caveats, *plane))
+    caveats = [*factor(wall.at(cp.consolidation_stress)).caveats, *cp.caveats, *plane]  # those of the answer only
     if wall.points and wall.held(cp.consolidation_stress):
         caveats.append("φ_w is held at the nearest measured point at the critical stress")
     min_outlet = H * cp.strength * 1e3 / (density * g)
@@ -252,6 +253,28 @@ def outlet_design_checked(phi: float, wall: WallFriction, half_angle: float, geo
                         min_outlet=min_outlet, min_outlet_reason=None, rathole_diameter=None,
                         rathole_diameter_reason="mass flow: the whole contents move, no rathole forms",
                         caveats=tuple(caveats))
+
+
+def _plane_flow_limit(phi: float, phi_w: float, half_angle: float) -> tuple[str, ...]:
+    """A wedge's mass-flow check, which its radial field does not give (docs/reference.md §3.3): NoRadialField beyond
+    Jenike's plane-flow boundary line (hopper.stress.jenike_chart) by more than its error (the hopper discharges in
+    funnel flow), a caveat within that error or where the chart does not cover the material, none inside."""
+    from hopper.errors import OutsideChart
+    from hopper.stress.jenike_chart import chart_limit
+
+    try:
+        chart = chart_limit(phi, phi_w, "wedge")
+    except OutsideChart as exc:
+        return (f"whether this wedge discharges in mass flow is not known here: {exc}",)
+    limit, error = chart.critical_half_angle, chart.error
+    if half_angle > limit + error:
+        raise NoRadialField(f"the half-angle {half_angle:g}° is beyond Jenike's plane-flow mass-flow limit "
+                            f"{limit:.1f}° ± {error:.1f}° ({'; '.join(chart.sources)}): the flow factor of mass flow "
+                            "does not apply, the hopper discharges in funnel flow")
+    if half_angle >= limit - error:
+        return (f"the half-angle {half_angle:g}° lies within the error of Jenike's plane-flow mass-flow limit "
+                f"{limit:.1f}° ± {error:.1f}°: the flow pattern is uncertain",)
+    return ()
 
 
 def _constant_verdict(flowability: float, ff: float) -> str:
@@ -288,6 +311,13 @@ def _funnel_design(common: dict, phi: float, geometry: str, flow_function: FlowF
     bounds, caveats, reasons = {}, ["G(φ) at the effective angle φ, standing in for Jenike's static angle"], []
     ff_p = max((1.0 + math.sin(math.radians(phi))) / (4.0 * math.sin(math.radians(phi))) * G,
                RATHOLE_MIN_FLOW_FACTOR)
+    if flow_function.flowability is not None and flow_function.flowability <= ff_p:
+        return OutletDesign(**funnel, rathole_diameter=None, rathole_diameter_reason=(
+            f"ratholes of every diameter are stable: a constant flowability ff_c = {flow_function.flowability:g} ≤ "
+            f"ff_p = {ff_p:.4g} (the rathole flow factor) puts the flow function above the rathole flow-factor line "
+            "at every stress, so in funnel flow this material leaves a stable rathole over any outlet (design it for "
+            "mass flow, or measure the flow function)"),
+            rathole_bounds={"rathole_function": G, "rathole_flow_factor": ff_p}, caveats=tuple(caveats))
     try:
         if flow_function.flowability is not None:
             raise NoCriticalPoint(_constant_verdict(flow_function.flowability, ff_p))
@@ -307,9 +337,17 @@ def _funnel_design(common: dict, phi: float, geometry: str, flow_function: FlowF
     if sigma_v <= flow_function.measured_range[1]:
         bounds["rathole_upper_bound"] = G * flow_function.strength(sigma_v) * 1e3 / (density * g)
         bounds["rathole_consolidation_stress"] = sigma_v
-    else:
-        reasons.append(f"upper bound: Janssen's σ1 = {sigma_v:.4g} kPa at the bottom of the bin lies beyond the "
-                       f"measured flow function (σ1 ≤ {flow_function.measured_range[1]:.4g} kPa)")
+    else:  # σc there is at least the last measured one (a flow function rises with σ1): the design value's floor
+        last = flow_function.measured_range[1]
+        at_least = max(G * flow_function.strength(last) * 1e3 / (density * g), bounds.get("rathole_lower_bound", 0.0))
+        bounds.update(rathole_consolidation_stress=sigma_v, rathole_diameter_at_least=at_least)
+        return OutletDesign(**funnel, rathole_diameter=None, rathole_diameter_reason=(
+            f"the design value is the larger bound, and the upper one needs σc at Janssen's σ1 = {sigma_v:.4g} kPa at "
+            f"the bottom of the bin, beyond the measured flow function (σ1 ≤ {last:.4g} kPa): with σc there at least "
+            f"its last measured value, the critical rathole diameter is at least {at_least:.4g} m (measure the flow "
+            f"function up to {sigma_v:.4g} kPa)"),
+            rathole_bounds={**bounds, "rathole_function": G, "rathole_flow_factor": ff_p},
+            caveats=tuple(caveats + reasons))
     diameters = [v for k, v in bounds.items() if k.endswith("_bound")]
     if not diameters:
         return OutletDesign(**funnel, rathole_diameter=None, rathole_diameter_reason="; ".join(reasons),
@@ -341,17 +379,18 @@ def format_design(d: OutletDesign) -> str:
             lines.append(f"  minimum outlet {word}: none — {d.min_outlet_reason}")
     else:
         lines.append(f"  flow factor: {d.flow_factor_reason}")
+        b = d.rathole_bounds
         if d.rathole_diameter is not None:
-            b = d.rathole_bounds
             parts = [f"{name} {b[key]:.4g} m" for key, name in (("rathole_lower_bound", "lower bound"),
                                                                   ("rathole_upper_bound", "upper bound")) if key in b]
             lines.append(f"  critical rathole diameter: {d.rathole_diameter:.4g} m ({', '.join(parts)}; "
                          f"G(φ) = {b['rathole_function']:.4g})")
+        else:
+            lines.append(f"  critical rathole diameter: none — {d.rathole_diameter_reason}")
+        if "bin_width" in b:
             lines.append(f"  bin {b['bin_width']:g} m × {b['bin_height']:g} m (given), Janssen's φ_w = "
                          f"{b['rathole_phi_w']:.4g}°" + ("" if "rathole_consolidation_stress" not in b else
                                                          f" at σ1 = {b['rathole_consolidation_stress']:.4g} kPa"))
-        else:
-            lines.append(f"  critical rathole diameter: none — {d.rathole_diameter_reason}")
     lines += [f"  note: {c}" for c in d.caveats]
     lines.append("  --json gives the method and the source of every equation (docs/reference.md §12)")
     return "\n".join(lines)

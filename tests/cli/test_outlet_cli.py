@@ -33,6 +33,10 @@ def test_outlet_text_and_funnel_flow():
     r = _run("outlet", "--phi", "40", "--phi-w", "20", "--half-angle", "35", "--flow-pattern", "funnel",
              "--flow-function", POINTS, "--bin-width", "2", "--bin-height", "3")
     assert r.exit_code == 0 and "rathole diameter" in r.stdout and "bin 2 m × 3 m (given)" in r.stdout
+    assert "at least" in r.stdout  # Janssen's σ1 at the bottom of a 3 m bin lies beyond the last point, 8 kPa
+    shallow = _run("outlet", "--phi", "40", "--phi-w", "20", "--half-angle", "35", "--flow-pattern", "funnel",
+                   "--flow-function", POINTS, "--bin-width", "2", "--bin-height", "0.5")
+    assert shallow.exit_code == 0 and "critical rathole diameter: 0." in shallow.stdout
 
 
 def test_the_funnel_flow_design_needs_the_bin_and_echoes_it(user_error):

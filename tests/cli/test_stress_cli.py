@@ -76,6 +76,32 @@ def test_critical_angle_cone_gives_the_chart_beside_the_radial_field():
     assert data["chart"] is None and data["chart_reason"]
 
 
+def test_critical_angle_cone_gives_the_criteria_spread_design_reads():
+    """Found in review: at φ = 25°, φ_w = 15° the headline existence limit (46.5°) lies 6° above Jenike's chart and
+    Arnold–McLean, and only `hopper design` said so. The spread of the criteria is printed, from their smallest
+    value, which the JSON gives as `limit_spread`, equal to the smallest and largest of the printed criteria."""
+    r = invoke("critical-angle", "--phi", "25", "--phi-w", "15", "--json")
+    data = json.loads(r.output)
+    lo, hi = data["limit_spread"]
+    assert lo == pytest.approx(data["arnold_mclean"]) and hi == pytest.approx(data["critical_half_angle"])
+    assert hi - lo > 6.0
+    text = invoke("critical-angle", "--phi", "25", "--phi-w", "15").output
+    assert f"every criterion gives mass flow below {lo:.2f}°" in text
+
+
+def test_stress_gives_a_wedge_jenikes_plane_flow_line_and_a_cone_the_criteria_spread():
+    """Found in review: `hopper stress` gave a wedge no mass-flow limit at all (its radial field has none), and a cone
+    at φ = 25° 'inside' its existence limit at 46°, 6° above the other criteria."""
+    wedge = json.loads(invoke("stress", "--geometry", "wedge", "--phi", "40", "--phi-w", "20", "--half-angle", "60",
+                              "--json").output)
+    limit = chart_limit(40, 20, "wedge").critical_half_angle
+    assert wedge["mass_flow_limit"] == limit and wedge["margin"] == pytest.approx(limit - 60)
+    assert "beyond it: funnel flow" in invoke("stress", "--geometry", "wedge", "--phi", "40", "--phi-w", "20",
+                                              "--half-angle", "60").output
+    assert "uncertain" in invoke("stress", "--half-angle", "46").output
+    assert "uncertain" not in invoke("stress", "--half-angle", "30").output
+
+
 @pytest.mark.parametrize("args, needle", [
     (["stress", "--phi", "30", "--phi-w", "30"], "phi_w"),
     (["stress", "--phi", "30", "--phi-w", "35"], "phi_w"),

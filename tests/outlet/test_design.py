@@ -9,6 +9,7 @@ from hopper.errors import InvalidInput, NoRadialField
 from hopper.outlet.arching import flow_factor
 from hopper.outlet.design import critical_point, outlet_design, rathole_function
 from hopper.outlet.flowfunction import FlowFunction, WallFriction, parse_points
+from hopper.stress.jenike_chart import chart_limit
 
 COHESIVE = FlowFunction(points=((1.0, 0.8), (2.0, 1.1), (4.0, 1.6), (8.0, 2.5)))  # synthetic
 G = 9.80665
@@ -89,6 +90,47 @@ def test_funnel_flow_gives_the_rathole_diameter_between_schulzes_bounds():
     assert b["rathole_flow_factor"] == pytest.approx(max(ff_p, 1.7))
     slot = outlet_design(40.0, 20.0, 35.0, "wedge", COHESIVE, flow_pattern="funnel")
     assert slot.rathole_diameter is None and "doming" in slot.rathole_diameter_reason
+
+
+def test_a_bin_deeper_than_the_flow_function_reaches_gives_the_rathole_diameters_floor_not_the_lower_bound():
+    """Found in review: Janssen's σ1 beyond the last measured point skipped the upper bound, and the lower bound
+    alone (about a quarter of the design value) was reported as the rathole diameter. Now none, with the floor the
+    last measured σc gives, G σc(σ1,max)/(ρ_b g), or the lower bound if larger."""
+    d = outlet_design(40.0, 20.0, 35.0, "cone", COHESIVE, flow_pattern="funnel", bin_width=1.0, bin_height=3.0)
+    b = d.rathole_bounds
+    assert d.rathole_diameter is None and b["rathole_consolidation_stress"] > 8.0
+    floor = rathole_function(40.0) * COHESIVE.strength(8.0) * 1e3 / (1520 * G)
+    assert b["rathole_diameter_at_least"] == pytest.approx(max(floor, b["rathole_lower_bound"]), rel=1e-12)
+    assert b["rathole_diameter_at_least"] > b["rathole_lower_bound"] and "at least" in d.rathole_diameter_reason
+
+
+def test_a_constant_flowability_against_the_rathole_flow_factor():
+    """Below ff_p (2.295 at φ = 40°) the flow function lies above the rathole line at every stress: every rathole is
+    stable, no diameter; above it there is no lower bound and the design value is the upper one, G (σ1/ff_c)/(ρ_b g)
+    at Janssen's σ1."""
+    sticky = outlet_design(40.0, 20.0, 35.0, "cone", FlowFunction(flowability=1.5), flow_pattern="funnel",
+                           bin_width=20.0, bin_height=5.0)
+    assert sticky.rathole_diameter is None and "every diameter are stable" in sticky.rathole_diameter_reason
+    easy = outlet_design(40.0, 20.0, 35.0, "cone", FlowFunction(flowability=4.0), flow_pattern="funnel",
+                         bin_width=2.0, bin_height=5.0)
+    b = easy.rathole_bounds
+    assert "rathole_lower_bound" not in b
+    assert easy.rathole_diameter == pytest.approx(
+        rathole_function(40.0) * b["rathole_consolidation_stress"] / 4.0 * 1e3 / (1520 * G), rel=1e-12)
+
+
+def test_a_wedge_beyond_jenikes_plane_flow_line_has_no_mass_flow_outlet_design():
+    """Found in review: the wedge's radial field gives no mass-flow limit, so a 60° wedge got a mass-flow outlet. It
+    now reads Jenike's plane-flow line (34.9° ± 0.3° at φ = 40°, φ_w = 20°): beyond it, refused as funnel flow; within
+    its error, a caveat; off the chart, a caveat that the pattern is not known; inside, none."""
+    limit = chart_limit(40.0, 20.0, "wedge")
+    with pytest.raises(NoRadialField, match="plane-flow mass-flow limit"):
+        outlet_design(40.0, 20.0, limit.critical_half_angle + limit.error + 0.1, "wedge", COHESIVE)
+    edge = outlet_design(40.0, 20.0, limit.critical_half_angle, "wedge", COHESIVE)
+    assert any("uncertain" in c for c in edge.caveats)
+    assert not any("plane-flow" in c for c in outlet_design(40.0, 20.0, 20.0, "wedge", COHESIVE).caveats)
+    off = outlet_design(20.0, 10.0, 20.0, "wedge", COHESIVE)
+    assert any(c.startswith("whether this wedge discharges in mass flow is not known here") for c in off.caveats)
 
 
 def test_the_rathole_lower_bound_is_jenikes_relation_at_the_rathole_flow_factor_crossing():
