@@ -12,7 +12,7 @@ FLOWABILITY = click.option("--flowability", type=float, default=None,
                            help="or a constant flowability ff_c = σ1/σc > 1 [-]")
 WALL_FRICTION = click.option("--wall-friction", "wall_friction", default=None, metavar="S1:PHI_W,...",
                              help="wall friction angle against consolidation stress, points σ1:φ_w (instead of "
-                                  "--phi-w) [kPa]")
+                                  "--phi-w) [kPa:deg]")
 FLOW_PATTERN = click.option("--flow-pattern", type=click.Choice(["mass", "funnel"]), default="mass",
                             show_default=True,
                             help="mass: size the outlet against arching; funnel: against ratholes (cones)")

@@ -39,13 +39,13 @@ def _table(loads) -> str:
 
     d = loads.to_dict()
     bin_name = "circular bin D" if loads.geometry == "cone" else "plane bin B"
-    k_name = "Jaky, 1 - sin phi" if loads.janssen.lateral_ratio_source == JAKY_SOURCE else "given"
+    k_name = "Jaky, 1 − sin φ" if loads.janssen.lateral_ratio_source == JAKY_SOURCE else "given"
     lines = [
-        f"Wall stresses: {loads.geometry}, phi = {loads.phi:g}°, phi_w = {loads.phi_w:g}°, half-angle "
+        f"Wall stresses: {loads.geometry}, φ = {loads.phi:g}°, φ_w = {loads.phi_w:g}°, half-angle "
         f"{loads.half_angle:g}°, outlet {loads.outlet_m:.4g} m, {bin_name} = {loads.bin_width_m:g} m, bin height "
-        f"{loads.bin_height_m:g} m, hopper height {loads.hopper_height_m:.4g} m, density {loads.density_kg_m3:g} kg/m³",
-        f"radial field: N_w = sigma_n/(rho_b g r) = {loads.wall_normal_coefficient:.6g}, "
-        f"tau_w/(rho_b g r) = {loads.wall_shear_coefficient:.6g}",
+        f"{loads.bin_height_m:g} m, hopper height {loads.hopper_height_m:.4g} m, ρ_b = {loads.density_kg_m3:g} kg/m³",
+        f"radial field: N_w = σ_n/(ρ_b g r) = {loads.wall_normal_coefficient:.6g}, "
+        f"τ_w/(ρ_b g r) = {loads.wall_shear_coefficient:.6g}",
         f"slice method: passive F = {loads.passive_slice.wall_ratio:.6g} (n = {loads.passive_slice.exponent:.6g}); "
         f"radial-field F = {loads.radial_slice.wall_ratio:.6g} (n = {loads.radial_slice.exponent:.6g}, "
         f"distribution factor {loads.distribution_factor:.4g})",
@@ -66,7 +66,7 @@ def _table(loads) -> str:
     lines += [
         "",
         f"switch stress at the transition (h = {loads.transition_height_m:.4g} m above the apex): "
-        f"{loads.switch_stress_kpa:.4g} kPa = F x Janssen sigma_v ({d['transition_vertical_stress']:.4g} kPa); "
+        f"{loads.switch_stress_kpa:.4g} kPa = F × Janssen σ_v ({d['transition_vertical_stress']:.4g} kPa); "
         f"with the radial-field F: {loads.switch_stress_radial_kpa:.4g} kPa; bin wall pressure there "
         f"{loads.bin_wall_normal_at_transition_kpa:.4g} kPa",
         f"method: {d['method']}; --json gives every method's source and caveats",

@@ -71,7 +71,7 @@ METHODS = {
                    "geotechnical at-rest ratio; EN 1991-4's K = 1.1 (1 - sin phi_i) is only recalled [R], not used",
     },
     "switch": {
-        "equation": "sigma_n,switch = F sigma_v,Janssen(z = H_bin); switch_stress_radial_kpa uses F_radial",
+        "equation": "sigma_n,switch = F sigma_v,Janssen(z = H_bin); switch_stress_radial uses F_radial",
         "source": "passive wall ratio F, docs/reference.md §6.2 [D], applied to Janssen's sigma_v at the transition; for "
                   "cones the same as EN 1991-4's discharge hopper pressure p_ne at the transition with C_b = 1 and "
                   "mu_heff = tan(phi_w) (docs/reference.md §6.4 [C])",
@@ -81,7 +81,7 @@ METHODS = {
     },
 }
 
-SWITCH_METHOD = ("switch: passive wall ratio F (docs/reference.md §6.2 [D]) x Janssen sigma_v at the transition; hopper "
+SWITCH_METHOD = ("switch: passive wall ratio F (docs/reference.md §6.2 [D]) × Janssen σ_v at the transition; hopper "
                  "wall: radial stress field (docs/reference.md §2.4 [D]) and slice method (docs/reference.md §5 [D]); bin: Janssen")
 
 
