@@ -539,9 +539,13 @@ def _pattern_text(r: FlowPattern) -> str:
         return f"{r.flow_pattern} flow" + (f": {r.reason}" if r.reason else "")
     word = "inside" if r.margin >= 0 else "beyond"
     despite = "although " if r.flow_pattern != "mass" and r.margin >= 0 else ""
+    spread = None if r.criteria is None else r.criteria.spread
+    if spread is not None and r.margin_error == spread[1] - spread[0]:  # the criteria's spread is the error (φ < 28°)
+        error = f" (the criteria spread over {spread[0]:.2f}°–{spread[1]:.2f}°)"
+    else:
+        error = f" (±{r.margin_error:.3g}°)" if r.margin_error is not None else ""
     return (f"{r.flow_pattern} flow: {despite}{abs(r.margin):.2f}° {word} the mass-flow limit "
-            f"{r.mass_flow_limit:.2f}°" + (f" (±{r.margin_error:.3g}°)" if r.margin_error is not None else "")
-            + (f"; {r.reason}" if r.reason else ""))
+            f"{r.mass_flow_limit:.2f}°" + error + (f"; {r.reason}" if r.reason else ""))
 
 
 def _discharge_lines(r: Discharge, geometry: str) -> list[str]:

@@ -12,7 +12,8 @@ import math
 from dataclasses import dataclass, field
 
 from hopper import validation
-from hopper.errors import InvalidInput, NoMassFlowLimit, NoRadialField, NonFiniteResult, NotApplicable, RougherWall
+from hopper.errors import (InvalidInput, NoMassFlowLimit, NoRadialField, NonFiniteResult, NotApplicable, OutsideChart,
+                           RougherWall)
 from hopper.flow.correlations import BEVERLOO_K_SPHERES
 
 FORMATS = ("markdown", "csv", "json")
@@ -107,6 +108,8 @@ class Table:
     values: tuple[tuple[float | None, ...], ...]
     value_label: str = ""
     parameters: dict = field(default_factory=dict)
+    reasons: tuple[tuple[str | None, ...], ...] = ()
+    """Why each empty cell is empty (None beside a value), as values."""
 
     @property
     def value_unit(self) -> str:
@@ -123,6 +126,7 @@ class Table:
             "rows": list(self.rows),
             "columns": list(self.columns),
             "values": [list(r) for r in self.values],
+            **({"reasons": [list(r) for r in self.reasons]} if self.reasons else {}),
             "parameters": self.parameters,
         }
 
@@ -199,7 +203,7 @@ class Table:
 
 
 #: the answers that mean "this cell has no value", not "the input is wrong"
-NO_VALUE = (NoRadialField, NoMassFlowLimit, NotApplicable, RougherWall)
+NO_VALUE = (NoRadialField, NoMassFlowLimit, NotApplicable, RougherWall, OutsideChart)
 
 
 def _check_wall_frictions(phi_ws) -> None:
@@ -208,40 +212,46 @@ def _check_wall_frictions(phi_ws) -> None:
         validation.wall_friction(phi_w)
 
 
-def _grid(rows, columns, cell) -> tuple[tuple[float | None, ...], ...]:
-    """cell(row, column) for every pair, each computed on its own; "no value" answers (no radial field, no limit,
-    the model does not apply, φ_w ≥ φ) become None; any other error raises, and so does a non-finite value."""
-    def safe(r, c):
+def _grid(rows, columns, cell) -> tuple[tuple[tuple[float | None, ...], ...], tuple[tuple[str | None, ...], ...]]:
+    """cell(row, column) for every pair, each computed on its own, and the reasons of the empty ones: "no value"
+    answers (no radial field, no limit, the model does not apply, φ_w ≥ φ, off a chart) become None with their
+    message beside it; any other error raises, and so does a non-finite value."""
+    def safe(r, c) -> tuple[float | None, str | None]:
         try:
             v = float(cell(r, c))
-        except NO_VALUE:
-            return None
+        except NO_VALUE as exc:
+            return None, str(exc)
         if not math.isfinite(v):
             raise NonFiniteResult(f"the cell ({r:g}, {c:g}) of the table is {v!r}")
-        return v
+        return v, None
 
-    return tuple(tuple(safe(r, c) for c in columns) for r in rows)
+    cells = [[safe(r, c) for c in columns] for r in rows]
+    return (tuple(tuple(v for v, _ in row) for row in cells), tuple(tuple(w for _, w in row) for row in cells))
 
 
 def critical_table(phis, phi_ws, geometry: str = "cone") -> Table:
-    """Critical (mass-flow) half-angle θ_c in degrees over φ (rows) × φ_w (columns) from hopper.stress.limits.
-
-    Wedges: limits.critical_half_angle raises NoMassFlowLimit (no defensible plane-flow limit, docs/reference.md §3.3),
-    and so does this table, with that reason.
-    """
-    from hopper.stress.limits import plane_flow_limit
+    """Critical (mass-flow) half-angle θ_c in degrees over φ (rows) × φ_w (columns): a cone's from
+    hopper.stress.limits (the radial field's existence limit), a wedge's from Jenike's plane-flow boundary lines
+    (hopper.stress.jenike_chart; the radial field gives no plane-flow limit, docs/reference.md §3.3). Each empty cell
+    has its reason in `reasons`."""
+    from hopper.stress.jenike_chart import chart_limit
 
     geometry = validation.geometry(geometry)
     check_size(phis, phi_ws, "critical")
     _check_wall_frictions(phi_ws)
     if geometry == "wedge":
-        plane_flow_limit(phis[0], phi_ws[0])  # raises NoMassFlowLimit with the reason
-    values = _grid(phis, phi_ws, lambda p, pw: _limit(p, pw))
+        values, reasons = _grid(phis, phi_ws, lambda p, pw: chart_limit(p, pw, "wedge").critical_half_angle)
+        label, source = "Jenike's plane-flow chart, pixel-read", "hopper.stress.jenike_chart.chart_limit"
+    else:
+        values, reasons = _grid(phis, phi_ws, lambda p, pw: _limit(p, pw))
+        label = "no limit (the field exists to 89.9° or at no angle), or phi_w >= phi"
+        source = "hopper.stress.limits.critical_half_angle"
     return Table(
         f"Critical half-angle, {geometry}", "phi_deg", "phi_w_deg", tuple(phis), tuple(phi_ws), values,
-        f"theta_c in degrees from the vertical; {MISSING}: no limit (the field exists to 89.9° or at no angle), or "
-        "phi_w >= phi",
-        {"geometry": geometry, "source": "hopper.stress.limits.critical_half_angle"},
+        f"theta_c in degrees from the vertical" + (f" ({label}); {MISSING}: off the chart, or phi_w >= phi (reasons in the JSON)"
+                                                     if geometry == "wedge" else
+                                                     f"; {MISSING}: {label} (reasons in the JSON)"),
+        {"geometry": geometry, "source": source}, reasons,
     )
 
 
@@ -273,7 +283,7 @@ def discharge_table(half_angles, phi_ws, phi: float, model: str = "mcjs", geomet
 
     check_size(half_angles, phi_ws, "discharge")
     _check_wall_frictions(phi_ws)
-    values = _grid(half_angles, phi_ws, cell)
+    values, reasons = _grid(half_angles, phi_ws, cell)
     size = ("" if particle_diameter is None or outlet is None else
             f", {'D' if geometry == 'cone' else 'B'}/d = {outlet / particle_diameter:.3g} (outlet {outlet:g} m, "
             f"d = {particle_diameter:g} m, size term k = {annulus_k:g})")
@@ -283,6 +293,7 @@ def discharge_table(half_angles, phi_ws, phi: float, model: str = "mcjs", geomet
         ("V/sqrt(g d_o)" if geometry == "cone" else "V/sqrt(g B)") + f"; {MISSING}: the model does not apply",
         {"model": model, "geometry": geometry, "phi": phi, "outlet": outlet, "particle_diameter": particle_diameter,
          "annulus_k": annulus_k if particle_diameter is not None else None},
+        reasons,
     )
 
 
@@ -302,13 +313,14 @@ def wall_stress_table(half_angles, phi_ws, phi: float, geometry: str = "cone", q
 
     check_size(half_angles, phi_ws, "wall-stress")
     _check_wall_frictions(phi_ws)
-    values = _grid(half_angles, phi_ws, cell)
+    values, reasons = _grid(half_angles, phi_ws, cell)
     symbol = "sigma_n" if quantity == "normal" else "tau_w"
     return Table(
         f"Wall {quantity} stress coefficient, {geometry}, phi = {phi:g}°", "half_angle_deg", "phi_w_deg",
         tuple(half_angles), tuple(phi_ws), values,
         f"{symbol}/(rho_b g r), r = slant distance from the apex; {MISSING}: no radial field",
         {"geometry": geometry, "phi": phi, "quantity": quantity, "source": "hopper.stress.radial (docs/reference.md §2.4)"},
+        reasons,
     )
 
 
@@ -319,10 +331,11 @@ def flow_factor_table(half_angles, phi_ws, phi: float, geometry: str = "cone") -
 
     check_size(half_angles, phi_ws, "flow-factor")
     _check_wall_frictions(phi_ws)
-    values = _grid(half_angles, phi_ws, lambda t, pw: flow_factor(phi, pw, t, geometry).flow_factor)
+    values, reasons = _grid(half_angles, phi_ws, lambda t, pw: flow_factor(phi, pw, t, geometry).flow_factor)
     return Table(
         f"Flow factor, {geometry}, phi = {phi:g}°", "half_angle_deg", "phi_w_deg", tuple(half_angles), tuple(phi_ws),
         values,
         f"ff = H(θ)(1 + sin φ) s(θ_w)/(2 sin θ_w); {MISSING}: no radial field (funnel flow) or phi_w >= phi",
         {"geometry": geometry, "phi": phi, "source": "hopper.outlet.arching.flow_factor (docs/reference.md §12.1)"},
+        reasons,
     )

@@ -5,8 +5,9 @@ import pytest
 from hypothesis import given, settings, strategies as st
 
 from hopper import tables
-from hopper.errors import InvalidInput, NoMassFlowLimit
+from hopper.errors import InvalidInput
 from hopper.flow import discharge as flow
+from hopper.stress.jenike_chart import chart_limit
 from hopper.stress.limits import critical_half_angle
 
 
@@ -59,8 +60,10 @@ def test_critical_table_and_impossible_pairs():
     t = tables.critical_table([30.0, 40.0], [10.0, 40.0])
     assert t.values[0][0] == pytest.approx(critical_half_angle(30.0, 10.0))
     assert t.values[0][1] is None and t.values[1][1] is None    # φ_w ≥ φ
-    with pytest.raises(NoMassFlowLimit):
-        tables.critical_table([30.0], [10.0], "wedge")
+    wedge = tables.critical_table([40.0, 20.0], [15.0, 10.0], "wedge")  # Jenike's plane-flow lines, not the field
+    assert wedge.values[0][0] == chart_limit(40.0, 15.0, "wedge").critical_half_angle
+    assert wedge.values[1] == (None, None) and "25°–60°" in wedge.reasons[1][0]  # φ = 20°: off the charts
+    assert t.reasons[0][1].startswith("phi_w = 40° must be smaller") and t.reasons[0][0] is None
 
 
 def test_wall_stress_table_shear_is_tan_phi_w_times_normal():

@@ -2,17 +2,18 @@
 
 Cone: the largest half-angle with a radial stress field (hopper.stress.limits.critical_half_angle, Jenike's
 criterion, docs/reference.md §3.1) as solid lines, Arnold & McLean's closed form dashed beside it; mass flow below a
-curve, funnel flow above. Wedge: the wedge radial field exists to 89.9° and limits.py gives no plane-flow
-mass-flow limit (docs/reference.md §3.3), so there is no chart to draw: `plane_flow_limit` raises
-NoMassFlowLimit with the reason.
+curve, funnel flow above. Wedge: the wedge radial field gives no plane-flow mass-flow limit (docs/reference.md §3.3),
+so the curves are Jenike's plane-flow boundary lines as redrawn by Schulze and pixel-read
+(hopper.stress.jenike_chart, §3.5), where they cover φ and φ_w.
 """
 import numpy as np
 from matplotlib.figure import Figure
 
 from hopper import validation
 from hopper.charts.layout import single_axes
-from hopper.errors import NoMassFlowLimit, NoRadialField
-from hopper.stress.limits import arnold_mclean_half_angle, critical_half_angle, plane_flow_limit
+from hopper.errors import NoMassFlowLimit, NoRadialField, OutsideChart
+from hopper.stress.jenike_chart import chart_limit
+from hopper.stress.limits import arnold_mclean_half_angle, critical_half_angle
 
 
 def _curve(function, phi: float, phi_ws) -> np.ndarray:
@@ -21,25 +22,29 @@ def _curve(function, phi: float, phi_ws) -> np.ndarray:
             return np.nan
         try:
             v = function(phi, phi_w)
-        except (NoRadialField, NoMassFlowLimit):
+        except (NoRadialField, NoMassFlowLimit, OutsideChart):
             return np.nan
         return np.nan if v is None or v < 0 else v
     return np.array([value(w) for w in phi_ws])
 
 
 def boundary_chart(phis=(30.0, 40.0, 50.0, 60.0), phi_ws=None, geometry: str = "cone") -> Figure:
-    """Half-angle (deg) of the mass-flow boundary against φ_w (deg), a curve per φ (deg); cones only."""
+    """Half-angle (deg) of the mass-flow boundary against φ_w (deg), a curve per φ (deg): a cone's radial-field limit
+    beside Arnold–McLean, a wedge's Jenike plane-flow line (module docstring)."""
+    geometry = validation.geometry(geometry)
     phis = [validation.in_open_range("phi", phi, 0.0, 90.0, "°") for phi in phis]
     phi_ws = np.arange(0.0, 40.01, 2.5) if phi_ws is None else np.array([validation.wall_friction(w) for w in phi_ws])
-    if geometry == "wedge":
-        plane_flow_limit(phis[0], phi_ws[0])  # raises NoMassFlowLimit: no plane-flow boundary
     figure, ax = single_axes(7.0, 5.0)
     top = 0.0
     for colour, phi in zip(("tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown"), phis):
-        limit = _curve(lambda p, w: critical_half_angle(p, w, "cone"), phi, phi_ws)
-        ax.plot(phi_ws, limit, "-", color=colour, label=f"φ = {phi:g}°, radial field (Jenike)")
-        approx = _curve(arnold_mclean_half_angle, phi, phi_ws)
-        ax.plot(phi_ws, approx, "--", color=colour, label=f"φ = {phi:g}°, Arnold–McLean")
+        if geometry == "wedge":
+            limit = _curve(lambda p, w: chart_limit(p, w, "wedge").critical_half_angle, phi, phi_ws)
+            ax.plot(phi_ws, limit, "-", color=colour, label=f"φ = {phi:g}°, Jenike's plane-flow chart (Schulze)")
+        else:
+            limit = _curve(lambda p, w: critical_half_angle(p, w, "cone"), phi, phi_ws)
+            ax.plot(phi_ws, limit, "-", color=colour, label=f"φ = {phi:g}°, radial field (Jenike)")
+            approx = _curve(arnold_mclean_half_angle, phi, phi_ws)
+            ax.plot(phi_ws, approx, "--", color=colour, label=f"φ = {phi:g}°, Arnold–McLean")
         if np.any(np.isfinite(limit)):
             top = max(top, float(np.nanmax(limit)))
     top = top or 60.0
@@ -48,7 +53,7 @@ def boundary_chart(phis=(30.0, 40.0, 50.0, 60.0), phi_ws=None, geometry: str = "
     ax.set_ylim(0.0, 1.15 * top)
     ax.set_xlabel("wall friction angle φ_w (degrees)")
     ax.set_ylabel("hopper half-angle θ_w (degrees from vertical)")
-    ax.set_title("Mass-flow boundary, conical hopper")
+    ax.set_title("Mass-flow boundary, " + ("conical hopper" if geometry == "cone" else "plane flow (wedge)"))
     ax.text(0.05, 0.08, "MASS FLOW", transform=ax.transAxes, fontsize=13, weight="bold", alpha=0.6)
     ax.text(0.60, 0.90, "FUNNEL FLOW", transform=ax.transAxes, fontsize=13, weight="bold", alpha=0.6)
     ax.grid(alpha=0.3)

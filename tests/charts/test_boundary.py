@@ -5,7 +5,7 @@ from click.testing import CliRunner
 
 from hopper.charts.boundary import boundary_chart
 from hopper.cli import main
-from hopper.errors import NoMassFlowLimit
+from hopper.stress.jenike_chart import chart_limit
 from hopper.stress.limits import arnold_mclean_half_angle, critical_half_angle
 
 
@@ -23,12 +23,15 @@ def test_curves_are_the_limits_and_the_regions_are_labelled():
     assert tuple(figure.get_size_inches()) == (7.0, 5.0)
 
 
-def test_wedge_has_no_plane_flow_boundary_and_says_why(tmp_path):
-    with pytest.raises(NoMassFlowLimit, match="plane-flow"):
-        boundary_chart(phis=(40.0,), geometry="wedge")
+def test_a_wedge_draws_jenikes_plane_flow_lines(tmp_path):
+    """The wedge's radial field gives no plane-flow limit: the chart draws Jenike's plane-flow lines (Schulze), which
+    pass through the chart reading at φ = 40°, φ_w = 20° (34.9°)."""
+    figure = boundary_chart(phis=(40.0,), phi_ws=(10.0, 20.0), geometry="wedge")
+    x, y = figure.axes[0].lines[0].get_data()
+    assert list(x) == [10.0, 20.0] and y[1] == chart_limit(40.0, 20.0, "wedge").critical_half_angle
+    assert len(figure.axes[0].lines) == 1 and "plane flow" in figure.axes[0].get_title()
     result = CliRunner().invoke(main, ["chart", "boundary", "-o", str(tmp_path / "w.png"), "--geometry", "wedge"])
-    assert result.exit_code == 2 and len(result.output.strip().splitlines()) == 1
-    assert not (tmp_path / "w.png").exists()
+    assert result.exit_code == 0 and (tmp_path / "w.png").exists()
 
 
 def test_command_writes_a_png_of_the_stated_size(tmp_path):

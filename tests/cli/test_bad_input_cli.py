@@ -19,8 +19,12 @@ def test_bad_input_one_line_exit_2(command, tmp_path, user_error):
     user_error(CliRunner().invoke(main, command.format(tmp=tmp_path).split()))
 
 
-def test_wedge_table_message_names_the_given_wall_friction(user_error):
-    user_error(CliRunner().invoke(main, "table critical --geometry wedge --phi 40 --phi-w 12".split()), "φ_w = 12°")
+def test_a_wedge_table_off_jenikes_chart_gives_each_cell_its_reason():
+    """A wedge's critical table reads Jenike's plane-flow chart; a cell off it is null with the chart's range."""
+    import json
+
+    data = json.loads(CliRunner().invoke(main, "table critical --geometry wedge --phi 20:40:20 --phi-w 12 --json".split()).stdout)
+    assert data["values"][0] == [None] and "not φ = 20°" in data["reasons"][0][0] and data["values"][1][0] > 0
 
 
 # The hostile inputs of the review (issue "Trust and consistency", item 2), each once ended in a traceback, an inf or

@@ -27,7 +27,7 @@ def test_critical_markdown():
 
 
 @pytest.mark.parametrize("args", [["nonsense"], ["discharge", "--phi", "20:30:5"], ["critical", "--phi-w", "1:2"],
-                                  ["critical", "--geometry", "wedge"], ["discharge", "--format", "xml"]])
+                                  ["discharge", "--format", "xml"]])
 def test_bad_input_exits_2_with_one_line(args, user_error):
     user_error(run(*args))
 
