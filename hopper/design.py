@@ -150,11 +150,14 @@ def _wedge_pattern(phi: float, phi_w: float, half_angle: float) -> FlowPattern:
     """A wedge's flow pattern from Jenike's plane-flow boundary line (hopper.stress.jenike_chart), with the chart's
     reading and interpolation error as the margin's error; uncertain within that error of the line; undetermined,
     saying why, outside the charts."""
-    from hopper.errors import OutsideChart
+    from hopper.errors import AboveChartLine, OutsideChart
     from hopper.stress.jenike_chart import chart_limit
 
     try:
         chart = chart_limit(phi, phi_w, "wedge")
+    except AboveChartLine as exc:
+        return _verdict("Jenike's plane-flow boundary chart, pixel-read (hopper.stress.jenike_chart)", "funnel", None,
+                        half_angle, None, [f"Jenike's plane-flow chart gives mass flow at no half-angle: {exc}"])
     except OutsideChart as exc:
         return _verdict("none", "undetermined", None, half_angle, None, [
             "the wedge radial field gives no plane-flow mass-flow limit (docs/reference.md §3.3) and Jenike's "

@@ -25,6 +25,11 @@ class OutsideChart(HopperError):
     """The inputs lie outside the range a digitised design chart covers; the message gives that range."""
 
 
+class AboveChartLine(OutsideChart):
+    """Beyond the corner of a design chart's boundary line, where the line is horizontal: the chart gives mass flow
+    at no half-angle (funnel flow), which is an answer, not a gap."""
+
+
 class NonFiniteResult(HopperError):
     """A computation gave inf or NaN (usually from inputs at the edge of floating point): never passed on as a value."""
 

@@ -109,7 +109,8 @@ class Table:
     value_label: str = ""
     parameters: dict = field(default_factory=dict)
     reasons: tuple[tuple[str | None, ...], ...] = ()
-    """Why each empty cell is empty (None beside a value), as values."""
+    """Why each empty cell is empty (None beside a value), laid out as values; () when every cell has a value (JSON
+    only: CSV holds the values alone)."""
 
     @property
     def value_unit(self) -> str:
@@ -140,7 +141,8 @@ class Table:
         try:
             d = json.loads(text)
             return cls(d["title"], d["row_label"], d["column_label"], tuple(d["rows"]), tuple(d["columns"]),
-                       tuple(tuple(r) for r in d["values"]), d.get("value_label", ""), d.get("parameters", {}))
+                       tuple(tuple(r) for r in d["values"]), d.get("value_label", ""), d.get("parameters", {}),
+                       tuple(tuple(r) for r in d.get("reasons", ())))
         except (ValueError, KeyError, TypeError) as exc:
             raise InvalidInput(f"not a hopper table JSON: {exc}") from None
 
@@ -226,7 +228,8 @@ def _grid(rows, columns, cell) -> tuple[tuple[tuple[float | None, ...], ...], tu
         return v, None
 
     cells = [[safe(r, c) for c in columns] for r in rows]
-    return (tuple(tuple(v for v, _ in row) for row in cells), tuple(tuple(w for _, w in row) for row in cells))
+    reasons = tuple(tuple(w for _, w in row) for row in cells)
+    return tuple(tuple(v for v, _ in row) for row in cells), reasons if any(w for r in reasons for w in r) else ()
 
 
 def critical_table(phis, phi_ws, geometry: str = "cone") -> Table:

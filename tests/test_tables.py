@@ -76,7 +76,8 @@ def test_wall_stress_table_shear_is_tan_phi_w_times_normal():
 
 def _sample():
     return tables.Table("t", "half_angle_deg", "phi_w_deg", (5.0, 10.5), (1.0, 2.0, 3.0),
-                        ((0.1, None, 1 / 3), (2e-12, 5.0, None)), "v", {"phi_deg": 25.0})
+                        ((0.1, None, 1 / 3), (2e-12, 5.0, None)), "v", {"phi_deg": 25.0},
+                        ((None, "no radial field (made up)", None), (None, None, "φ_w ≥ φ (made up)")))
 
 
 def test_round_trips():

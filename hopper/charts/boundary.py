@@ -12,7 +12,7 @@ from matplotlib.figure import Figure
 from hopper import validation
 from hopper.charts.layout import single_axes
 from hopper.errors import NoMassFlowLimit, NoRadialField, OutsideChart
-from hopper.stress.jenike_chart import chart_limit
+from hopper.stress.jenike_chart import chart_limit, chart_lines
 from hopper.stress.limits import arnold_mclean_half_angle, critical_half_angle
 
 
@@ -28,6 +28,18 @@ def _curve(function, phi: float, phi_ws) -> np.ndarray:
     return np.array([value(w) for w in phi_ws])
 
 
+def _with_corner(phi: float, phi_ws: np.ndarray, limit: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A plane-flow line through its corner: where φ is one of the charts and its line turns horizontal (no mass flow
+    at any half-angle beyond, hopper.stress.jenike_chart), the corner node and a drop to θ = 0 there."""
+    line = next((c for c in chart_lines("wedge") if c.phi == phi), None)
+    if line is None or not line.horizontal_top or not phi_ws.min() <= line.phi_w[-1] <= phi_ws.max():
+        return phi_ws, limit
+    k = int(np.searchsorted(phi_ws, line.phi_w[-1], side="right"))
+    corner = [line.phi_w[-1], line.phi_w[-1]]
+    return (np.concatenate([phi_ws[:k], corner, phi_ws[k:]]),
+            np.concatenate([limit[:k], [line.theta[-1], 0.0], limit[k:]]))
+
+
 def boundary_chart(phis=(30.0, 40.0, 50.0, 60.0), phi_ws=None, geometry: str = "cone") -> Figure:
     """Half-angle (deg) of the mass-flow boundary against φ_w (deg), a curve per φ (deg): a cone's radial-field limit
     beside Arnold–McLean, a wedge's Jenike plane-flow line (module docstring)."""
@@ -38,8 +50,9 @@ def boundary_chart(phis=(30.0, 40.0, 50.0, 60.0), phi_ws=None, geometry: str = "
     top = 0.0
     for colour, phi in zip(("tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown"), phis):
         if geometry == "wedge":
-            limit = _curve(lambda p, w: chart_limit(p, w, "wedge").critical_half_angle, phi, phi_ws)
-            ax.plot(phi_ws, limit, "-", color=colour, label=f"φ = {phi:g}°, Jenike's plane-flow chart (Schulze)")
+            x, limit = _with_corner(phi, phi_ws, _curve(lambda p, w: chart_limit(p, w, "wedge").critical_half_angle,
+                                                        phi, phi_ws))
+            ax.plot(x, limit, "-", color=colour, label=f"φ = {phi:g}°, Jenike's plane-flow chart (Schulze)")
         else:
             limit = _curve(lambda p, w: critical_half_angle(p, w, "cone"), phi, phi_ws)
             ax.plot(phi_ws, limit, "-", color=colour, label=f"φ = {phi:g}°, radial field (Jenike)")

@@ -43,8 +43,8 @@ def design_chart(phi: float, geometry: str, half_angles, phi_ws, design=None) ->
         ax.text(0.16, 0.66, "MASS FLOW", transform=ax.transAxes, fontsize=12, weight="bold", alpha=0.35)
         ax.text(0.68, 0.72, "FUNNEL FLOW", transform=ax.transAxes, fontsize=12, weight="bold", alpha=0.35)
     else:
-        ax.text(0.03, 0.05, "plane flow: the radial field gives no mass-flow boundary", transform=ax.transAxes,
-                fontsize="small", color="tab:red")
+        ax.text(0.03, 0.05, "plane flow: the radial field gives no mass-flow boundary (Jenike's plane-flow line: "
+                "hopper chart boundary --geometry wedge)", transform=ax.transAxes, fontsize="small", color="tab:red")
     if design is not None and design.flow_factor is not None:
         ax.plot([design.half_angle], [design.wall_friction.at(design.critical_point.consolidation_stress)
                                       if design.critical_point else design.wall_friction.at(0.0)],

@@ -16,11 +16,14 @@ def _limit_line(field) -> tuple[dict, str]:
         if chart is None:
             reason = f"no plane-flow mass-flow limit from the radial field, and Jenike's plane-flow chart: {text}"
             return {"mass_flow_limit": None, "margin": None, "mass_flow_limit_reason": reason}, reason
-        limit = chart["critical_half_angle"]
+        limit, error = chart["critical_half_angle"], chart["critical_half_angle_error"]
         margin = limit - field.half_angle
-        return ({"mass_flow_limit": limit, "margin": margin},
+        where = (f"{margin:.2f}° inside it" if margin >= 0 else f"{-margin:.2f}° beyond it") + (
+            ", within the chart's error: its flow pattern is uncertain" if abs(margin) <= error else
+            "" if margin >= 0 else ": funnel flow")
+        return ({"mass_flow_limit": limit, "mass_flow_limit_error": error, "margin": margin},
                 f"mass-flow limit (Jenike's plane-flow chart; the radial field gives none): {text}; this hopper is "
-                + (f"{margin:.2f}° inside it" if margin >= 0 else f"{-margin:.2f}° beyond it: funnel flow"))
+                + where)
     try:
         limit = critical_half_angle(field.phi, field.phi_w)
     except HopperError as exc:

@@ -188,7 +188,9 @@ def outlet_design(phi: float, wall_friction: WallFriction | float, half_angle: f
     nothing stands in for them). See the module docstring.
 
     Raises NoRadialField when a mass-flow design is asked for beyond the mass-flow limit (the flow factor of mass flow
-    is not defined there: the hopper discharges in funnel flow), InvalidInput for bad input.
+    is not defined there: the hopper discharges in funnel flow): a cone's radial-field limit, a wedge's Jenike
+    plane-flow line (beyond its error, at the lowest stress's and the critical stress's φ_w, or beyond the line's
+    corner); InvalidInput for bad input.
     """
     geometry = check_geometry(geometry)
     wall = wall_friction if isinstance(wall_friction, WallFriction) else WallFriction(angle=wall_friction)
@@ -245,6 +247,8 @@ def outlet_design_checked(phi: float, wall: WallFriction, half_angle: float, geo
                             min_outlet=None, min_outlet_reason=str(exc), rathole_diameter=None,
                             rathole_diameter_reason="mass flow: the whole contents move, no rathole forms",
                             caveats=(*factor(wall.at(first)).caveats, *plane))
+    if geometry == "wedge" and wall.points:  # the line again at the φ_w the critical stress sees
+        plane = _plane_flow_limit(phi, wall.at(cp.consolidation_stress), half_angle)
     caveats = [*factor(wall.at(cp.consolidation_stress)).caveats, *cp.caveats, *plane]  # those of the answer only
     if wall.points and wall.held(cp.consolidation_stress):
         caveats.append("φ_w is held at the nearest measured point at the critical stress")
@@ -259,11 +263,14 @@ def _plane_flow_limit(phi: float, phi_w: float, half_angle: float) -> tuple[str,
     """A wedge's mass-flow check, which its radial field does not give (docs/reference.md §3.3): NoRadialField beyond
     Jenike's plane-flow boundary line (hopper.stress.jenike_chart) by more than its error (the hopper discharges in
     funnel flow), a caveat within that error or where the chart does not cover the material, none inside."""
-    from hopper.errors import OutsideChart
+    from hopper.errors import AboveChartLine, OutsideChart
     from hopper.stress.jenike_chart import chart_limit
 
     try:
         chart = chart_limit(phi, phi_w, "wedge")
+    except AboveChartLine as exc:
+        raise NoRadialField(f"Jenike's plane-flow chart gives mass flow at no half-angle here ({exc}): the flow "
+                            "factor of mass flow does not apply, the hopper discharges in funnel flow") from None
     except OutsideChart as exc:
         return (f"whether this wedge discharges in mass flow is not known here: {exc}",)
     limit, error = chart.critical_half_angle, chart.error
@@ -337,17 +344,9 @@ def _funnel_design(common: dict, phi: float, geometry: str, flow_function: FlowF
     if sigma_v <= flow_function.measured_range[1]:
         bounds["rathole_upper_bound"] = G * flow_function.strength(sigma_v) * 1e3 / (density * g)
         bounds["rathole_consolidation_stress"] = sigma_v
-    else:  # σc there is at least the last measured one (a flow function rises with σ1): the design value's floor
-        last = flow_function.measured_range[1]
-        at_least = max(G * flow_function.strength(last) * 1e3 / (density * g), bounds.get("rathole_lower_bound", 0.0))
-        bounds.update(rathole_consolidation_stress=sigma_v, rathole_diameter_at_least=at_least)
-        return OutletDesign(**funnel, rathole_diameter=None, rathole_diameter_reason=(
-            f"the design value is the larger bound, and the upper one needs σc at Janssen's σ1 = {sigma_v:.4g} kPa at "
-            f"the bottom of the bin, beyond the measured flow function (σ1 ≤ {last:.4g} kPa): with σc there at least "
-            f"its last measured value, the critical rathole diameter is at least {at_least:.4g} m (measure the flow "
-            f"function up to {sigma_v:.4g} kPa)"),
-            rathole_bounds={**bounds, "rathole_function": G, "rathole_flow_factor": ff_p},
-            caveats=tuple(caveats + reasons))
+    else:
+        return _rathole_beyond_the_flow_function(funnel, flow_function, bounds, sigma_v, G, ff_p, density, g,
+                                                 bin_width, caveats + reasons)
     diameters = [v for k, v in bounds.items() if k.endswith("_bound")]
     if not diameters:
         return OutletDesign(**funnel, rathole_diameter=None, rathole_diameter_reason="; ".join(reasons),
@@ -359,6 +358,32 @@ def _funnel_design(common: dict, phi: float, geometry: str, flow_function: FlowF
     return OutletDesign(**funnel, rathole_diameter=max(diameters), rathole_diameter_reason=None,
                         rathole_bounds={**bounds, "rathole_function": G, "rathole_flow_factor": ff_p},
                         caveats=tuple(caveats + reasons))
+
+
+def _rathole_beyond_the_flow_function(funnel: dict, flow_function: FlowFunction, bounds: dict, sigma_v: float,
+                                      G: float, ff_p: float, density: float, g: float, bin_width: float,
+                                      caveats: list[str]) -> OutletDesign:
+    """No rathole diameter where Janssen's σ1 (kPa) lies beyond the measured flow function: the design value, the
+    larger bound, is not known. Where σc does not fall over the last measured segment (a flow function rises with
+    σ1), σc beyond it is at least the last measured σc, which sets a floor G σc(σ1,max)/(ρ_b g), or the lower bound
+    if larger (`rathole_diameter_at_least`, m)."""
+    (s0, c0), (last, c1) = flow_function.points[-2], flow_function.points[-1]
+    bounds = {**bounds, "rathole_consolidation_stress": sigma_v, "rathole_function": G, "rathole_flow_factor": ff_p}
+    need = (f"the design value is the larger bound, and the upper one needs σc at Janssen's σ1 = {sigma_v:.4g} kPa at "
+            f"the bottom of the bin, beyond the measured flow function (σ1 ≤ {last:.4g} kPa; measure it up to "
+            f"{sigma_v:.4g} kPa)")
+    if c1 < c0:
+        return OutletDesign(**funnel, rathole_diameter=None, rathole_diameter_reason=(
+            f"{need}; σc falls over the last measured points ({c0:g} kPa at {s0:g} kPa to {c1:g} kPa at {last:g} kPa), "
+            "so no floor can be set"), rathole_bounds=bounds, caveats=tuple(caveats))
+    at_least = max(G * c1 * 1e3 / (density * g), bounds.get("rathole_lower_bound", 0.0))
+    if at_least > bin_width:
+        caveats = [*caveats, f"the critical rathole diameter, at least {at_least:.4g} m, exceeds the bin's "
+                             f"{bin_width:g} m: any rathole that fits in this bin is stable (design it for mass flow)"]
+    return OutletDesign(**funnel, rathole_diameter=None, rathole_diameter_reason=(
+        f"{need}: with σc there at least its last measured value, the critical rathole diameter is at least "
+        f"{at_least:.4g} m"), rathole_bounds={**bounds, "rathole_diameter_at_least": at_least},
+        caveats=tuple(caveats))
 
 
 def format_design(d: OutletDesign) -> str:

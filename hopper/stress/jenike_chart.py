@@ -23,7 +23,7 @@ import importlib.resources
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from hopper.errors import OutsideChart
+from hopper.errors import AboveChartLine, OutsideChart
 from hopper.validation import friction_pair, geometry as check_geometry
 
 #: the readings, a data file of the package (one row per chart and φ_w, each with its figure as source)
@@ -126,11 +126,19 @@ def chart_lines(geometry: str) -> tuple[ChartLine, ...]:
     return tuple(lines)
 
 
-def _not_covered(line: ChartLine, phi_w: float) -> OutsideChart:
-    """The error for a φ_w outside one chart's line."""
+def _above(line: ChartLine, phi_w: float) -> bool:
+    """True beyond the corner of a line that turns horizontal there: no half-angle gives mass flow."""
+    return line.horizontal_top and phi_w > line.phi_w[-1]
+
+
+def _not_covered(line: ChartLine, phi_w: float, above: bool | None = None) -> OutsideChart:
+    """The error for a φ_w outside one chart's line: AboveChartLine beyond its corner (where `above`, if given, says
+    whether the reading as a whole is beyond it), OutsideChart otherwise."""
     text = f"the chart's boundary at φ = {line.phi:g}° is read for {line.range_text()}, not φ_w = {phi_w:g}°"
-    if line.horizontal_top and phi_w > line.phi_w[-1]:
+    if _above(line, phi_w):
         text += f"; above φ_w = {line.phi_w[-1]:g}° the line is horizontal: no half-angle on the chart gives mass flow"
+        if above is not False:
+            return AboveChartLine(text)
     return OutsideChart(text)
 
 
@@ -138,7 +146,9 @@ def chart_limit(phi: float, phi_w: float, geometry: str = "wedge") -> ChartLimit
     """θ_crit(φ, φ_w) (deg) read off Jenike's charts (Schulze Figs. 10.30–10.45), with its error.
 
     Raises OutsideChart outside the charts (φ = 25°–60°, and at each φ the φ_w its bracketing lines span: the range
-    is in the message) and InvalidInput for inputs that are invalid anywhere (φ_w ≥ φ, NaN, ...)."""
+    is in the message), AboveChartLine (an OutsideChart) beyond the corner where the line (both bracketing lines)
+    turns horizontal, where the chart gives mass flow at no half-angle, and InvalidInput for inputs that are invalid
+    anywhere (φ_w ≥ φ, NaN, ...)."""
     phi, phi_w = friction_pair(phi, phi_w)
     geometry = check_geometry(geometry)
     lines = chart_lines(geometry)
@@ -153,9 +163,10 @@ def chart_limit(phi: float, phi_w: float, geometry: str = "wedge") -> ChartLimit
         theta, reading, interpolation = line.at(phi_w)
         return ChartLimit(geometry, phi, phi_w, theta, reading, interpolation, (line.source,))
     i = max(k for k in range(len(lines) - 1) if phis[k] <= phi)
+    above = all(_above(line, phi_w) for line in lines[i:i + 2])  # both bracketing lines beyond their corners
     for line in lines[i:i + 2]:
         if not line.covers(phi_w):
-            raise _not_covered(line, phi_w)
+            raise _not_covered(line, phi_w, above)
     near = [k for k in range(i - 1, i + 3) if 0 <= k < len(lines) and lines[k].covers(phi_w)]
     if near[0] == i and near[-1] == i + 1:
         raise OutsideChart(f"at φ_w = {phi_w:g}° only the charts for φ = {phis[i]:g}° and {phis[i + 1]:g}° reach "

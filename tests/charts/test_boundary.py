@@ -5,7 +5,7 @@ from click.testing import CliRunner
 
 from hopper.charts.boundary import boundary_chart
 from hopper.cli import main
-from hopper.stress.jenike_chart import chart_limit
+from hopper.stress.jenike_chart import chart_limit, chart_lines
 from hopper.stress.limits import arnold_mclean_half_angle, critical_half_angle
 
 
@@ -30,6 +30,10 @@ def test_a_wedge_draws_jenikes_plane_flow_lines(tmp_path):
     x, y = figure.axes[0].lines[0].get_data()
     assert list(x) == [10.0, 20.0] and y[1] == chart_limit(40.0, 20.0, "wedge").critical_half_angle
     assert len(figure.axes[0].lines) == 1 and "plane flow" in figure.axes[0].get_title()
+    corner = next(c for c in chart_lines("wedge") if c.phi == 40.0)  # turns horizontal at 37.06°: drawn down to 0
+    x, y = boundary_chart(phis=(40.0,), geometry="wedge").axes[0].lines[0].get_data()
+    k = list(x).index(corner.phi_w[-1])
+    assert (x[k + 1], y[k], y[k + 1]) == (corner.phi_w[-1], corner.theta[-1], 0.0)
     result = CliRunner().invoke(main, ["chart", "boundary", "-o", str(tmp_path / "w.png"), "--geometry", "wedge"])
     assert result.exit_code == 0 and (tmp_path / "w.png").exists()
 

@@ -98,6 +98,11 @@ def test_stress_gives_a_wedge_jenikes_plane_flow_line_and_a_cone_the_criteria_sp
     assert wedge["mass_flow_limit"] == limit and wedge["margin"] == pytest.approx(limit - 60)
     assert "beyond it: funnel flow" in invoke("stress", "--geometry", "wedge", "--phi", "40", "--phi-w", "20",
                                               "--half-angle", "60").output
+    edge = json.loads(invoke("stress", "--geometry", "wedge", "--phi", "40", "--phi-w", "30", "--half-angle", "20.5",
+                             "--json").output)
+    assert abs(edge["margin"]) <= edge["mass_flow_limit_error"]  # 0.17° beyond 20.3° ± 0.34°: uncertain, not funnel
+    assert "uncertain" in invoke("stress", "--geometry", "wedge", "--phi", "40", "--phi-w", "30", "--half-angle",
+                                 "20.5").output
     assert "uncertain" in invoke("stress", "--half-angle", "46").output
     assert "uncertain" not in invoke("stress", "--half-angle", "30").output
 

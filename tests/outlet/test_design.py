@@ -102,6 +102,11 @@ def test_a_bin_deeper_than_the_flow_function_reaches_gives_the_rathole_diameters
     floor = rathole_function(40.0) * COHESIVE.strength(8.0) * 1e3 / (1520 * G)
     assert b["rathole_diameter_at_least"] == pytest.approx(max(floor, b["rathole_lower_bound"]), rel=1e-12)
     assert b["rathole_diameter_at_least"] > b["rathole_lower_bound"] and "at least" in d.rathole_diameter_reason
+    narrow = outlet_design(40.0, 20.0, 35.0, "cone", COHESIVE, flow_pattern="funnel", bin_width=0.2, bin_height=3.0)
+    assert any("exceeds the bin's 0.2 m" in c for c in narrow.caveats)
+    falling = FlowFunction(points=((1.0, 0.8), (2.0, 1.5), (4.0, 1.0)))  # synthetic: σc falls at the end
+    none = outlet_design(40.0, 20.0, 35.0, "cone", falling, flow_pattern="funnel", bin_width=1.0, bin_height=5.0)
+    assert "rathole_diameter_at_least" not in none.rathole_bounds and "no floor" in none.rathole_diameter_reason
 
 
 def test_a_constant_flowability_against_the_rathole_flow_factor():
@@ -131,6 +136,11 @@ def test_a_wedge_beyond_jenikes_plane_flow_line_has_no_mass_flow_outlet_design()
     assert not any("plane-flow" in c for c in outlet_design(40.0, 20.0, 20.0, "wedge", COHESIVE).caveats)
     off = outlet_design(20.0, 10.0, 20.0, "wedge", COHESIVE)
     assert any(c.startswith("whether this wedge discharges in mass flow is not known here") for c in off.caveats)
+    with pytest.raises(NoRadialField, match="mass flow at no half-angle"):  # beyond the line's corner (37.06°)
+        outlet_design(40.0, 38.0, 5.0, "wedge", COHESIVE)
+    rising = WallFriction(points=((0.5, 10.0), (2.0, 30.0)))  # φ_w 10° at the lowest stress, 20.8° at σ1,crit
+    with pytest.raises(NoRadialField, match="plane-flow mass-flow limit"):
+        outlet_design(40.0, rising, 40.0, "wedge", FlowFunction(points=((1.0, 0.8), (10.0, 3.0), (30.0, 6.0))))
 
 
 def test_the_rathole_lower_bound_is_jenikes_relation_at_the_rathole_flow_factor_crossing():

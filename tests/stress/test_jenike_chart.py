@@ -6,7 +6,7 @@ import re
 
 import pytest
 
-from hopper.errors import InvalidInput, OutsideChart
+from hopper.errors import AboveChartLine, InvalidInput, OutsideChart
 from hopper.stress.jenike_chart import _interpolate, chart_limit, chart_lines
 from hopper.stress.limits import arnold_mclean_half_angle, existence_limit
 from hopper.units import UNITS
@@ -88,6 +88,20 @@ def test_the_interpolation_error_estimate_is_exact_for_a_quadratic():
 def test_outside_the_charts_it_refuses(phi, phi_w, geometry):
     with pytest.raises(OutsideChart):
         chart_limit(phi, phi_w, geometry)
+
+
+def test_beyond_a_horizontal_corner_is_an_answer_not_a_gap():
+    """Above the corner where a line turns horizontal the chart gives mass flow at no half-angle (AboveChartLine, an
+    OutsideChart); between two charts only when both lines are beyond their corners (35° and 40°: 32.02° and 37.06°);
+    with one line beyond its corner and the other reading on (45°, 50°) or below a line's read range it is a gap."""
+    with pytest.raises(AboveChartLine):
+        chart_limit(40.0, 37.5, "wedge")
+    with pytest.raises(AboveChartLine):
+        chart_limit(37.5, 37.2, "wedge")
+    for phi, phi_w in ((47.5, 42.5), (40.0, 2.0)):
+        with pytest.raises(OutsideChart) as gap:
+            chart_limit(phi, phi_w, "wedge")
+        assert not isinstance(gap.value, AboveChartLine)
 
 
 def test_invalid_inputs_are_invalid_input_not_outside_chart():
