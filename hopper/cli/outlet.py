@@ -38,8 +38,11 @@ def _design(geometry, phi, phi_w, half_angle, density, flow_function, flowabilit
     from hopper.outlet.design import outlet_design
     from hopper.outlet.flowfunction import FlowFunction, WallFriction, parse_points
 
-    if (flow_function is None) == (flowability is None):
-        raise InvalidInput("give the flow function: --flow-function s1:sc,... or --flowability FFC (one of them)")
+    if flow_function is None and flowability is None:
+        raise InvalidInput("give the flow function: --flow-function s1:sc,... or --flowability FFC")
+    if flow_function is not None and flowability is not None:
+        raise InvalidInput(f"--flow-function {flow_function} and --flowability {flowability:g}: give the flow "
+                           "function one way (points σ1:σc, or a constant flowability), not both")
     if wall_friction is not None and _given("phi_w"):
         raise InvalidInput(f"--phi-w {phi_w:g} and --wall-friction {wall_friction}: give the wall friction one way "
                            "(an angle, or points σ1:φ_w)")

@@ -61,7 +61,7 @@ def test_the_funnel_flow_design_needs_the_bin_and_echoes_it(user_error):
     (["--flowability", "1"], "must exceed 1"),
     (["--flowability", "0.7"], "must exceed 1"),
     ([], "give the flow function"),
-    (["--flow-function", POINTS, "--flowability", "3"], "one of them"),
+    (["--flow-function", POINTS, "--flowability", "3"], "give the flow function one way"),
     (["--phi", "40", "--phi-w", "20", "--half-angle", "31", "--flow-function", POINTS], "not defined there"),
     (["--flow-function", "1:0.5;2:1"], "flow_function"),
     (["--wall-friction", "1:20,1:25", "--flow-function", POINTS], "increase strictly"),
