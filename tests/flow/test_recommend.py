@@ -1,10 +1,11 @@
 """The recommendation rule (hopper.flow.recommend, docs/reference.md §4.9) on scenes inside and outside the evidence,
 on made-up evidence rows (so that the rule, not the data, is tested) and on the package's evidence."""
 import pytest
+from hypothesis import given, settings, strategies as st
 
 from hopper.flow.discharge import discharge
 from hopper.flow.recommend import (HALF_ANGLE_TOLERANCE, PHI_TOLERANCE, EvidenceRow, band, format_recommendation,
-                                   read_evidence, recommend, recommended_discharge)
+                                   models_for, read_evidence, recommend, recommended_discharge)
 
 
 def row(model, error, geometry="cone", pattern="mass", phi=30.0, angles=(10.0, 30.0), ratio=8.0, size="on"):
@@ -221,3 +222,26 @@ def test_the_package_evidence_reads_the_pattern_the_dem_found():
                                     outlet=0.0184, particle_diameter=0.0023)
     assert slot.covered and slot.flow_pattern == "mass" and slot.model == "johanson"
     assert slot.relative_error == pytest.approx(0.136, abs=5e-4) and "(theory: funnel)" in slot.dem_flow_pattern
+
+
+@settings(max_examples=40, deadline=None)
+@given(geometry=st.sampled_from(["cone", "wedge"]), phi=st.floats(20.0, 50.0), wall=st.floats(0.1, 0.9),
+       half_angle=st.floats(5.0, 60.0), outlet=st.floats(0.005, 0.5), d=st.one_of(st.none(), st.floats(1e-4, 1e-2)),
+       theory=st.sampled_from(["mass", "funnel", "undetermined"]), uncertain=st.booleans())
+def test_the_recommendation_keeps_its_invariants_on_any_scene(geometry, phi, wall, half_angle, outlet, d, theory,
+                                                            uncertain):
+    """On the package's evidence, whatever the scene: the recommended model has the smallest error shown beside it;
+    the band brackets the rate and is the DEM rate that error allows; covered means nothing outside and the same
+    flow pattern read as the rows it rests on; every model shown is one the read pattern asks."""
+    results, rec = recommended_discharge(theory, uncertain, geometry=geometry, phi=phi, phi_w=wall * phi,
+                                         half_angle=half_angle, outlet=outlet, particle_diameter=d)
+    assert {r.model for r in results} == set(models_for(rec.flow_pattern))
+    if rec.model is None:
+        return
+    errors = {m["model"]: m["relative_error"] for m in rec.models if m["relative_error"] is not None}
+    assert rec.relative_error == errors[rec.model] == min(errors.values()) >= 0.0
+    lo, hi = rec.band
+    assert lo == pytest.approx(rec.mass_flow_rate / (1 + rec.relative_error))
+    assert lo <= rec.mass_flow_rate and (hi is None or hi >= rec.mass_flow_rate)
+    assert rec.covered == (rec.outside == ())
+    assert rec.evidence and all(e.flow_pattern == rec.flow_pattern and e.model == rec.model for e in rec.evidence)
