@@ -561,8 +561,8 @@ def _discharge_lines(r: Discharge, geometry: str) -> list[str]:
 
     rec, out = r.recommendation, []
     if rec is not None and rec.model is not None:
-        out.append(f"recommended {format_band(rec, unit)}: {rec.reason}"
-                   + (f"; flow pattern read: {rec.flow_pattern}, {rec.dem_flow_pattern}" if rec.dem_flow_pattern else ""))
+        read = f"; flow pattern read: {rec.flow_pattern}, {rec.dem_flow_pattern}" if rec.dem_flow_pattern else ""
+        out.append(f"recommended {format_band(rec, unit)}: {rec.reason}{read}")
     out.append(f"no rate: {r.reason}" if r.reason else "; ".join(parts) + spread)
     return out + [f"caveat: {c}" for c in dict.fromkeys([*r.qualifiers, *(c for x in r.results for c in x.caveats)])]
 

@@ -51,7 +51,8 @@ RATIO_TOLERANCE = 1.25
 
 MODELS_BY_PATTERN = {"funnel": ("beverloo",)}
 """The models asked in each flow pattern (all of MODELS otherwise): in funnel flow only Beverloo, the flow over a
-stagnant zone (its Rose–Tanaka factor is 1, the flat-bottom form, once the wall is flatter than that zone; hopper.design)."""
+stagnant zone (its Rose–Tanaka factor is 1, the flat-bottom form, once the wall is flatter than that zone;
+hopper.design)."""
 
 
 def models_for(flow_pattern: str) -> tuple[str, ...]:
@@ -185,7 +186,8 @@ def evidence_pattern(scene: Scene, evidence: Sequence[EvidenceRow],
     otherwise the theory's (scene.flow_pattern; "mass" for an undetermined one), settled only if the theory is
     certain."""
     theory = scene.flow_pattern
-    found = [p for p in PATTERNS if any(not outside(e, scene, with_k=False)[0] for e in _applicable(evidence, scene, p))]
+    found = [p for p in PATTERNS
+             if any(not outside(e, scene, with_k=False)[0] for e in _applicable(evidence, scene, p))]
     if len(found) == 1:
         certain = theory == found[0] and not scene.flow_pattern_uncertain
         said = f"{theory}, uncertain" if scene.flow_pattern_uncertain else theory

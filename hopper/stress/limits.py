@@ -74,8 +74,8 @@ def arnold_mclean_half_angle(phi: float, phi_w: float) -> float:
     S = math.sin(math.radians(phi))
     ratio = (1.0 - S) / (2.0 * S)
     if ratio > 1.0:
-        raise NoRadialField(f"the Arnold–McLean formula needs sin φ ≥ 1/3 (φ ≥ {math.degrees(math.asin(1 / 3)):.6g}°), "
-                            f"got φ = {phi:.6g}°")
+        bound = math.degrees(math.asin(1.0 / 3.0))
+        raise NoRadialField(f"the Arnold–McLean formula needs sin φ ≥ 1/3 (φ ≥ {bound:.6g}°), got φ = {phi:.6g}°")
     beta = 0.5 * (math.radians(phi_w) + math.asin(math.sin(math.radians(phi_w)) / S))
     return math.degrees(0.5 * math.pi - 0.5 * math.acos(ratio) - beta)
 
