@@ -42,7 +42,7 @@ def boundary_command(output, geometry, phis, phi_w, as_json):
 @opt.JSON
 def discharge_chart_command(output, geometry, phis, phi_w, half_angle, points, outlet, particle_diameter, annulus_k,
                             as_json):
-    """V/sqrt(g d_o) against half-angle for every model (curves for phi = 20° and 25° by default), with measured
+    """V/√(g d_o) against half-angle for every model (curves for phi = 20° and 25° by default), with measured
     points from --points overlaid and each curve scored against them (RMS and max relative error)."""
     check_output(output, FIGURE_FORMATS)
     check_not_inputs([output], [points])
