@@ -73,11 +73,21 @@ class Design:
         """{name: reason} of the steps that did not run to a result: skipped, or stopped by an exception."""
         return {n: s.outcome.reason for n, s in self.steps.items() if isinstance(s, Unanswered)}
 
+    @property
+    def not_asked(self) -> dict:
+        """{name: what it needs} of the answers the scene lacks the data for (not asked by default, so not run)."""
+        s = self.scene
+        needs = {"wall_loads": (s.hopper.bin_width is None or s.hopper.bin_height is None,
+                                "needs hopper.bin_width and hopper.bin_height"),
+                 "outlet": (s.material.flow_function is None,
+                            "needs material.flow_function or material.flowability")}
+        return {name: need for name, (missing, need) in needs.items() if missing and not s.analysis[name]}
+
     def to_dict(self) -> dict:
         answered = self.ran
         return {"model": "hopper design", "scene": self.scene.to_dict(),
                 **{name: step.to_dict() for name, step in self.steps.items()},
-                "skipped": self.skipped,
+                "skipped": self.skipped, "not_asked": self.not_asked,
                 "steps": [{"name": n, "model": s.model, "seconds": s.seconds, "status": s.status}
                           for n, s in answered.items()],
                 "total_time": sum(s.seconds for s in answered.values())}
@@ -531,6 +541,8 @@ def summary_lines(design: Design) -> list[tuple[str, str]]:
         out.append(("DEM", f"{rate} (DEM, {r.particles} particles), {r.flow_pattern} flow, {r.status}"))
     for name, reason in design.skipped.items():
         out.append((name.replace("_", " "), f"not answered: {reason}"))
+    for name, need in design.not_asked.items():
+        out.append((name.replace("_", " "), f"not asked: {need}"))
     out.append(("time per step", ", ".join(f"{n.replace('_', ' ')} {_ms(s.seconds)}" for n, s in steps.items())
                 + f"; total {_ms(sum(s.seconds for s in steps.values()))}"))
     return out

@@ -70,7 +70,7 @@ UNITS: dict[str, str | tuple[str, ...]] = {
     "outlet_over_diameter": DIMENSIONLESS, "flow_pattern_model": TEXT, "tolerances": TEXT,
     "model_errors_size_term": TEXT, "evidence_flow_pattern": TEXT, "dem_flow_pattern": TEXT, "reasons": TEXT,
     "mass_flow_limit_error": "deg",
-    "qualifiers": TEXT,
+    "qualifiers": TEXT, "not_asked": TEXT,
     # ------------------------------------------------------------------ kinematic model (hopper kinematic)
     "height": "m", "b_coefficient": "m", "flow_rate": ("m³/s", "1"), "outlet_condition": TEXT, "scheme": TEXT,
     "cells": DIMENSIONLESS, "steps": DIMENSIONLESS, "stagnant_fraction": DIMENSIONLESS, "virtual_origin": "m",

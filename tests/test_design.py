@@ -123,6 +123,17 @@ def test_the_later_steps_qualify_the_discharge_rate():
     assert run_design(scene_from_dict(floating)).steps["discharge"].to_dict()["qualifiers"] == []
 
 
+def test_an_answer_the_scene_has_no_data_for_says_what_it_needs():
+    """Found in review: without a bin the wall loads vanished from the summary and the JSON without a word; now the
+    answers not asked for want of data say what they need, in the text and in the JSON's `not_asked`."""
+    data = {"material": {"phi": 30.0, "phi_w": 15.0, "bulk_density": 1500.0},
+            "hopper": {"geometry": "cone", "half_angle": 20.0, "outlet": 0.1}}
+    design = run_design(scene_from_dict(data))
+    assert "wall_loads" not in design.steps and set(design.to_dict()["not_asked"]) == {"wall_loads", "outlet"}
+    assert ("wall loads", "not asked: needs hopper.bin_width and hopper.bin_height") in summary_lines(design)
+    assert set(run_design(default_scene()).not_asked) == {"outlet"}  # the beads have a bin, no flow function
+
+
 def test_the_discharge_step_says_which_flow_pattern_its_models_took():
     """A 60° wedge of the discs' material (φ = 17.1°, below Jenike's plane-flow charts: undetermined in theory),
     where the DEM sweep found funnel flow: Beverloo alone answers, and the step's flow pattern says so."""

@@ -121,7 +121,7 @@ def main() -> None:
     help text). phi is the effective angle of internal friction, phi_w the wall friction angle, the
     half-angle is measured from the vertical. Every command that prints a result takes --json; every
     file a command writes is -o/--output. Exit status: 0 done, 2 bad input or no answer (one line on
-    stderr saying why), 130 interrupted.
+    stderr saying why), 3 a DEM run that measured no discharge rate, 130 interrupted, 1 a bug in hopper.
     """
 
 
