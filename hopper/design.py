@@ -173,8 +173,7 @@ def _wedge_pattern(phi: float, phi_w: float, half_angle: float) -> FlowPattern:
             "the wedge radial field gives no plane-flow mass-flow limit (docs/reference.md §3.3) and Jenike's "
             f"plane-flow chart does not cover this material: {exc}"], status=NOT_APPLICABLE)
     limit, error = chart.critical_half_angle, chart.error
-    pattern = "mass" if half_angle <= limit else "funnel"
-    uncertain = abs(limit - half_angle) <= error
+    pattern, uncertain = chart.pattern_at(half_angle)
     reasons = [f"read from {', '.join(chart.sources)}"]
     if uncertain:
         reasons.insert(0, f"uncertain: the half-angle {half_angle:g}° lies within the chart's error (±{error:.2f}°) "

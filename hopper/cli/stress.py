@@ -16,11 +16,12 @@ def _limit_line(field) -> tuple[dict, str]:
         if chart is None:
             reason = f"no plane-flow mass-flow limit from the radial field, and Jenike's plane-flow chart: {text}"
             return {"mass_flow_limit": None, "margin": None, "mass_flow_limit_reason": reason}, reason
-        limit, error = chart["critical_half_angle"], chart["critical_half_angle_error"]
+        pattern, uncertain = chart.pattern_at(field.half_angle)
+        limit, error = chart.critical_half_angle, chart.error
         margin = limit - field.half_angle
         where = (f"{margin:.2f}° inside it" if margin >= 0 else f"{-margin:.2f}° beyond it") + (
-            ", within the chart's error: its flow pattern is uncertain" if abs(margin) <= error else
-            "" if margin >= 0 else ": funnel flow")
+            ", within the chart's error: its flow pattern is uncertain" if uncertain else
+            ": funnel flow" if pattern == "funnel" else "")
         return ({"mass_flow_limit": limit, "mass_flow_limit_error": error, "margin": margin},
                 f"mass-flow limit (Jenike's plane-flow chart; the radial field gives none): {text}; this hopper is "
                 + where)
@@ -94,7 +95,8 @@ def critical_angle(geometry: str, phi: float, phi_w: float, as_json: bool) -> No
 
     data = {"geometry": geometry, "phi": phi, "phi_w": phi_w}
     lines = [f"Mass-flow limit, {geometry}, φ = {phi:g}°, φ_w = {phi_w:g}°"]
-    chart, chart_text = _chart_limit(phi, phi_w, geometry)
+    found, chart_text = _chart_limit(phi, phi_w, geometry)
+    chart = None if found is None else found.to_dict()
     if geometry == "wedge":
         data.update(chart or {"critical_half_angle": None, "reason": chart_text,
                               "method": "Jenike's plane-flow chart (hopper/data/jenike_boundary.csv)"})
@@ -158,9 +160,9 @@ def _spread_line(phi: float, phi_w: float, data: dict) -> str:
             "docs/reference.md §3.6)")
 
 
-def _chart_limit(phi: float, phi_w: float, geometry: str) -> tuple[dict | None, str]:
-    """Jenike's mass-flow limit read off his chart (ChartLimit.to_dict and a text), or None and the reason (the
-    chart's range) outside it."""
+def _chart_limit(phi: float, phi_w: float, geometry: str):
+    """Jenike's mass-flow limit read off his chart (a hopper.stress.jenike_chart.ChartLimit and a text), or None and
+    the reason (the chart's range) outside it."""
     from hopper.errors import OutsideChart
     from hopper.stress.jenike_chart import chart_limit
 
@@ -168,7 +170,7 @@ def _chart_limit(phi: float, phi_w: float, geometry: str) -> tuple[dict | None, 
         result = chart_limit(phi, phi_w, geometry)
     except OutsideChart as exc:
         return None, f"none — {exc}"
-    return result.to_dict(), (f"{result.critical_half_angle:.1f}° ± {result.error:.1f}° (reading "
+    return result, (f"{result.critical_half_angle:.1f}° ± {result.error:.1f}° (reading "
                               f"{result.reading_error:.2f}°, interpolation {result.interpolation_error:.2f}°; "
                               f"{'; '.join(result.sources)})")
 

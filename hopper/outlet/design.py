@@ -274,13 +274,14 @@ def _plane_flow_limit(phi: float, phi_w: float, half_angle: float) -> tuple[str,
     except OutsideChart as exc:
         return (f"whether this wedge discharges in mass flow is not known here: {exc}",)
     limit, error = chart.critical_half_angle, chart.error
-    if half_angle > limit + error:
+    pattern, uncertain = chart.pattern_at(half_angle)
+    if uncertain:
+        return (f"the half-angle {half_angle:g}° lies within the error of Jenike's plane-flow mass-flow limit "
+                f"{limit:.1f}° ± {error:.1f}°: the flow pattern is uncertain",)
+    if pattern == "funnel":
         raise NoRadialField(f"the half-angle {half_angle:g}° is beyond Jenike's plane-flow mass-flow limit "
                             f"{limit:.1f}° ± {error:.1f}° ({'; '.join(chart.sources)}): the flow factor of mass flow "
                             "does not apply, the hopper discharges in funnel flow")
-    if half_angle >= limit - error:
-        return (f"the half-angle {half_angle:g}° lies within the error of Jenike's plane-flow mass-flow limit "
-                f"{limit:.1f}° ± {error:.1f}°: the flow pattern is uncertain",)
     return ()
 
 

@@ -77,6 +77,12 @@ class ChartLimit:
         """Reading uncertainty plus interpolation error (deg)."""
         return self.reading_error + self.interpolation_error
 
+    def pattern_at(self, half_angle: float) -> tuple[str, bool]:
+        """The flow pattern the line gives a hopper of this half-angle (deg): mass flow up to the limit, funnel flow
+        beyond it; and whether it is uncertain, within the chart's error of the line."""
+        limit = self.critical_half_angle
+        return ("mass" if half_angle <= limit else "funnel"), abs(limit - half_angle) <= self.error
+
     @property
     def method(self) -> str:
         return (f"read from Jenike's {_NAMES[self.geometry]} mass-flow boundary chart, interpolated linearly in φ_w "
