@@ -40,7 +40,7 @@ from dataclasses import dataclass, field, replace
 
 from hopper.errors import HopperError, InvalidInput, NoMassFlowLimit, NoRadialField, SolverFailure
 from hopper.results import ANSWERED, FAILED, NOT_APPLICABLE, SKIPPED, Outcome, outcome_of, status_of
-from hopper.scene import DesignScene, dem_scene_dict
+from hopper.scene import DesignScene, dem_scene_dict, lacking
 from hopper.steps import (AssumedPattern, Dem, Discharge, FlowPattern, FunnelFlow, Outlet, PeakWallStress, Regime,
                           Unanswered, WallAngle, WallLoads)
 
@@ -75,13 +75,11 @@ class Design:
 
     @property
     def not_asked(self) -> dict:
-        """{name: what it needs} of the answers the scene lacks the data for (not asked by default, so not run)."""
+        """{name: what it needs} of the answers the scene lacks the data for (hopper.scene.lacking; so not asked,
+        and not run); the funnel-flow field only for a flat bottom, the one hopper it answers for."""
         s = self.scene
-        needs = {"wall_loads": (s.hopper.bin_width is None or s.hopper.bin_height is None,
-                                "needs hopper.bin_width and hopper.bin_height"),
-                 "outlet": (s.material.flow_function is None,
-                            "needs material.flow_function or material.flowability")}
-        return {name: need for name, (missing, need) in needs.items() if missing and not s.analysis[name]}
+        return {name: f"needs {need}" for name, need in lacking(s.material, s.hopper).items()
+                if name != "funnel_flow" or s.hopper.flat_bottom}
 
     def to_dict(self) -> dict:
         answered = self.ran

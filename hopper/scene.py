@@ -187,18 +187,13 @@ def scene_from_dict(data: dict, path: str = "scene") -> DesignScene:
                   else f"{Fluid().name}, the default (no [fluid] given)")
 
     a = schema.table(data, "analysis", _KEYS["analysis"])
-    b = material.b_coefficient
     has_bin = bin_width is not None and bin_height is not None
-    analysis = {"flow_pattern": True, "discharge": True, "wall_loads": has_bin,
-                "outlet": material.flow_function is not None, "funnel_flow": b is not None and has_bin,
+    missing = lacking(material, hopper)
+    analysis = {"flow_pattern": True, "discharge": True, **{key: key not in missing for key in ANALYSIS_NEEDS},
                 "regime": True, "dem": False, **{key: schema.boolean(a, "analysis", key) for key in a}}
-    if analysis["outlet"] and material.flow_function is None:
-        raise InvalidInput("analysis.outlet = true needs material.flow_function or material.flowability")
-    if analysis["wall_loads"] and not has_bin:
-        raise InvalidInput("analysis.wall_loads = true needs hopper.bin_width and hopper.bin_height")
-    if analysis["funnel_flow"] and (b is None or not has_bin):
-        raise InvalidInput("analysis.funnel_flow = true needs material.b_coefficient, hopper.bin_width and "
-                           "hopper.bin_height")
+    for key in missing:
+        if analysis[key]:
+            raise InvalidInput(f"analysis.{key} = true needs {ANALYSIS_NEEDS[key]}")
     contact = _dem_tables(data)
     if analysis["dem"]:
         for table in ("particles", "contact", "run"):
@@ -214,6 +209,20 @@ def scene_from_dict(data: dict, path: str = "scene") -> DesignScene:
             raise InvalidInput(f"particles.{given[0]}: a design scene takes the particles' diameter and density from "
                                "material.particle_diameter and material.particle_density; give them there only")
     return DesignScene(material, hopper, fluid, analysis, data, path, contact)
+
+
+ANALYSIS_NEEDS = {"wall_loads": "hopper.bin_width and hopper.bin_height",
+                  "outlet": "material.flow_function or material.flowability",
+                  "funnel_flow": "material.b_coefficient, hopper.bin_width and hopper.bin_height"}
+"""What each answer bound to data needs: a scene asks it by default only with that data, and refuses it without."""
+
+
+def lacking(material: Material, hopper: Hopper) -> dict[str, str]:
+    """{answer: what it needs} of the ANALYSIS_NEEDS this material and hopper lack the data for."""
+    has_bin = hopper.bin_width is not None and hopper.bin_height is not None
+    missing = {"wall_loads": not has_bin, "outlet": material.flow_function is None,
+               "funnel_flow": material.b_coefficient is None or not has_bin}
+    return {key: ANALYSIS_NEEDS[key] for key, lacks in missing.items() if lacks}
 
 
 def _material(m: dict) -> Material:
