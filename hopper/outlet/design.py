@@ -342,23 +342,24 @@ def _funnel_design(common: dict, phi: float, geometry: str, flow_function: FlowF
     phi_w, sigma_v = wall.at_load(bottom_stress)  # a table's φ_w at the σ1 it acts at
     sigma_v = bottom_stress(phi_w) if sigma_v is None else sigma_v
     bounds.update(bin_width=bin_width, bin_height=bin_height, rathole_phi_w=phi_w)
-    if sigma_v <= flow_function.measured_range[1]:
-        bounds["rathole_upper_bound"] = G * flow_function.strength(sigma_v) * 1e3 / (density * g)
-        bounds["rathole_consolidation_stress"] = sigma_v
-    else:
+    if sigma_v > flow_function.measured_range[1]:
         return _rathole_beyond_the_flow_function(funnel, flow_function, bounds, sigma_v, G, ff_p, density, g,
                                                  bin_width, caveats + reasons)
+    bounds["rathole_upper_bound"] = G * flow_function.strength(sigma_v) * 1e3 / (density * g)
+    bounds["rathole_consolidation_stress"] = sigma_v
     diameters = [v for k, v in bounds.items() if k.endswith("_bound")]
-    if not diameters:
-        return OutletDesign(**funnel, rathole_diameter=None, rathole_diameter_reason="; ".join(reasons),
-                            rathole_bounds=bounds, caveats=tuple(caveats))
-    if max(diameters) > bin_width:
-        caveats.append(f"the critical rathole diameter {max(diameters):.4g} m exceeds the bin's {bin_width:g} m: any "
-                       "rathole that fits in this bin is stable, and no outlet the bin can hold collapses one (design "
-                       "it for mass flow)")
+    caveats += _wider_than_the_bin(max(diameters), bin_width)
     return OutletDesign(**funnel, rathole_diameter=max(diameters), rathole_diameter_reason=None,
                         rathole_bounds={**bounds, "rathole_function": G, "rathole_flow_factor": ff_p},
                         caveats=tuple(caveats + reasons))
+
+
+def _wider_than_the_bin(diameter: float, bin_width: float, bound: str = "") -> list[str]:
+    """The caveat where the critical rathole diameter (m; `bound` "at least " for a floor) exceeds the bin's width."""
+    if diameter <= bin_width:
+        return []
+    return [f"the critical rathole diameter, {bound}{diameter:.4g} m, exceeds the bin's {bin_width:g} m: any rathole "
+            "that fits in this bin is stable, and no outlet the bin can hold collapses one (design it for mass flow)"]
 
 
 def _rathole_beyond_the_flow_function(funnel: dict, flow_function: FlowFunction, bounds: dict, sigma_v: float,
@@ -378,9 +379,7 @@ def _rathole_beyond_the_flow_function(funnel: dict, flow_function: FlowFunction,
             f"{need}; σc falls over the last measured points ({c0:g} kPa at {s0:g} kPa to {c1:g} kPa at {last:g} kPa), "
             "so no floor can be set"), rathole_bounds=bounds, caveats=tuple(caveats))
     at_least = max(G * c1 * 1e3 / (density * g), bounds.get("rathole_lower_bound", 0.0))
-    if at_least > bin_width:
-        caveats = [*caveats, f"the critical rathole diameter, at least {at_least:.4g} m, exceeds the bin's "
-                             f"{bin_width:g} m: any rathole that fits in this bin is stable (design it for mass flow)"]
+    caveats = [*caveats, *_wider_than_the_bin(at_least, bin_width, "at least ")]
     return OutletDesign(**funnel, rathole_diameter=None, rathole_diameter_reason=(
         f"{need}: with σc there at least its last measured value, the critical rathole diameter is at least "
         f"{at_least:.4g} m"), rathole_bounds={**bounds, "rathole_diameter_at_least": at_least},
