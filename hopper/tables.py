@@ -321,7 +321,7 @@ def wall_stress_table(half_angles, phi_ws, phi: float, geometry: str = "cone", q
     return Table(
         f"Wall {quantity} stress coefficient, {geometry}, phi = {phi:g}°", "half_angle_deg", "phi_w_deg",
         tuple(half_angles), tuple(phi_ws), values,
-        f"{symbol}/(rho_b g r), r = slant distance from the apex; {MISSING}: no radial field",
+        f"{symbol}/(rho_b g r), r = slant distance from the apex; {MISSING}: no radial field, or phi_w >= phi",
         {"geometry": geometry, "phi": phi, "quantity": quantity, "source": "hopper.stress.radial (docs/reference.md §2.4)"},
         reasons,
     )

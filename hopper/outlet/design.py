@@ -328,7 +328,9 @@ def _funnel_design(common: dict, phi: float, geometry: str, flow_function: FlowF
             rathole_bounds={"rathole_function": G, "rathole_flow_factor": ff_p}, caveats=tuple(caveats))
     try:
         if flow_function.flowability is not None:
-            raise NoCriticalPoint(_constant_verdict(flow_function.flowability, ff_p))
+            raise NoCriticalPoint(f"none: a constant flowability ff_c = {flow_function.flowability:g} > ff_p = "
+                                  f"{ff_p:.4g} keeps the flow function below the rathole flow-factor line at every "
+                                  "stress")
         lower = critical_point(flow_function, lambda s1: ff_p)
         bounds["rathole_lower_bound"] = G * lower.strength * 1e3 / (density * g)
         caveats += lower.caveats

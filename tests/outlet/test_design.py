@@ -119,7 +119,8 @@ def test_a_constant_flowability_against_the_rathole_flow_factor():
     easy = outlet_design(40.0, 20.0, 35.0, "cone", FlowFunction(flowability=4.0), flow_pattern="funnel",
                          bin_width=2.0, bin_height=5.0)
     b = easy.rathole_bounds
-    assert "rathole_lower_bound" not in b
+    assert "rathole_lower_bound" not in b and any(c.startswith("lower bound: none: a constant flowability ff_c = 4 > ff_p")
+                                                  for c in easy.caveats)
     assert easy.rathole_diameter == pytest.approx(
         rathole_function(40.0) * b["rathole_consolidation_stress"] / 4.0 * 1e3 / (1520 * G), rel=1e-12)
 
