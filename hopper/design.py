@@ -280,11 +280,10 @@ def discharge(scene: DesignScene, pattern: str, uncertain: bool = False) -> Disc
 
     m, h, f = scene.material, scene.hopper, scene.fluid
     half = min(h.half_angle, 89.99) if h.flat_bottom else h.half_angle
-    model = ", ".join(models_for(pattern))
     if m.particle_density is not None and m.particle_density <= f.density:
         why = (f"the particles (ρ_s = {m.particle_density:g} kg/m³) are not denser than the fluid (ρ_f = "
                f"{f.density:g} kg/m³): buoyancy stops them discharging under gravity, no model gives a rate")
-        return Discharge(Outcome(model, NOT_APPLICABLE, why), (), None, None, why)
+        return Discharge(Outcome(", ".join(models_for(pattern)), NOT_APPLICABLE, why), (), None, None, why)
     found, recommendation = recommended_discharge(pattern, uncertain, checked=True, geometry=h.geometry, phi=m.phi,
                                                   phi_w=m.wall_angle, half_angle=half, outlet=h.outlet,
                                                   density=m.bulk_density, particle_diameter=m.particle_diameter,

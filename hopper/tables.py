@@ -244,17 +244,16 @@ def critical_table(phis, phi_ws, geometry: str = "cone") -> Table:
     _check_wall_frictions(phi_ws)
     if geometry == "wedge":
         values, reasons = _grid(phis, phi_ws, lambda p, pw: chart_limit(p, pw, "wedge").critical_half_angle)
-        label, source = "Jenike's plane-flow chart, pixel-read", "hopper.stress.jenike_chart.chart_limit"
+        legend = f" (Jenike's plane-flow chart, pixel-read); {MISSING}: off the chart, or phi_w >= phi"
+        source = "hopper.stress.jenike_chart.chart_limit"
     else:
         values, reasons = _grid(phis, phi_ws, lambda p, pw: _limit(p, pw))
-        label = "no limit (the field exists to 89.9° or at no angle), or phi_w >= phi"
+        legend = f"; {MISSING}: no limit (the field exists to 89.9° or at no angle), or phi_w >= phi"
         source = "hopper.stress.limits.critical_half_angle"
     return Table(
         f"Critical half-angle, {geometry}", "phi_deg", "phi_w_deg", tuple(phis), tuple(phi_ws), values,
-        f"theta_c in degrees from the vertical" + (f" ({label}); {MISSING}: off the chart, or phi_w >= phi (reasons in the JSON)"
-                                                     if geometry == "wedge" else
-                                                     f"; {MISSING}: {label} (reasons in the JSON)"),
-        {"geometry": geometry, "source": source}, reasons,
+        f"theta_c in degrees from the vertical{legend} (reasons in the JSON)", {"geometry": geometry, "source": source},
+        reasons,
     )
 
 

@@ -137,15 +137,13 @@ def _above(line: ChartLine, phi_w: float) -> bool:
     return line.horizontal_top and phi_w > line.phi_w[-1]
 
 
-def _not_covered(line: ChartLine, phi_w: float, above: bool | None = None) -> OutsideChart:
-    """The error for a φ_w outside one chart's line: AboveChartLine beyond its corner (where `above`, if given, says
-    whether the reading as a whole is beyond it), OutsideChart otherwise."""
+def _not_covered(line: ChartLine, phi_w: float, above: bool) -> OutsideChart:
+    """The error for a φ_w outside one chart's line: AboveChartLine where the reading as a whole is beyond the
+    corner (`above`), OutsideChart otherwise."""
     text = f"the chart's boundary at φ = {line.phi:g}° is read for {line.range_text()}, not φ_w = {phi_w:g}°"
     if _above(line, phi_w):
         text += f"; above φ_w = {line.phi_w[-1]:g}° the line is horizontal: no half-angle on the chart gives mass flow"
-        if above is not False:
-            return AboveChartLine(text)
-    return OutsideChart(text)
+    return AboveChartLine(text) if above else OutsideChart(text)
 
 
 def chart_limit(phi: float, phi_w: float, geometry: str = "wedge") -> ChartLimit:
@@ -165,7 +163,7 @@ def chart_limit(phi: float, phi_w: float, geometry: str = "wedge") -> ChartLimit
     if phi in phis:
         line = lines[phis.index(phi)]
         if not line.covers(phi_w):
-            raise _not_covered(line, phi_w)
+            raise _not_covered(line, phi_w, _above(line, phi_w))
         theta, reading, interpolation = line.at(phi_w)
         return ChartLimit(geometry, phi, phi_w, theta, reading, interpolation, (line.source,))
     i = max(k for k in range(len(lines) - 1) if phis[k] <= phi)
