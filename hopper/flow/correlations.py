@@ -71,6 +71,27 @@ def hourglass_speed_number(m: int, phi: float) -> float:
     return (k + 1.0) / denominator
 
 
+HOURGLASS_SENSITIVITY = 0.10
+"""The relative change of the hour-glass rate over +1° of φ above which its result carries a caveat (a choice): 1° is
+about the sweeps' calibration error of φ (±0.75°, docs/crosscheck.md). The caveat holds below φ = 15.8° (cone) and
+23.7° (wedge), above the model's limits of 11.5° and 19.5°."""
+
+
+def hourglass_limit_caveat(m: int, phi: float) -> str | None:
+    """Why an hour-glass rate near its limit (m+1)K = m+2 is fragile, else None: its V ∝ √Λ with
+    Λ = (K+1)/((m+1)K − (m+2)) (hourglass_speed_number) grows without bound as K falls to (m+2)/(m+1), so a φ
+    (radians) a degree lower than measured can double the rate. Caveats a φ where +1° moves the rate by more than
+    HOURGLASS_SENSITIVITY."""
+    lam = hourglass_speed_number(m, phi)
+    change = 1.0 - math.sqrt(hourglass_speed_number(m, phi + math.radians(1.0)) / lam)
+    if change <= HOURGLASS_SENSITIVITY:
+        return None
+    limit = math.degrees(math.asin(1.0 / (2 * m + 3)))  # K = (m+2)/(m+1) ⇔ sin φ = 1/(2m+3)
+    return (f"the hour-glass rate is near the theory's limit φ = {limit:.1f}° ({'K = 3/2' if m == 1 else 'K = 2'}), "
+            f"where it grows without bound: 1° more of φ lowers it by {100 * change:.0f} %, so it rests on φ more "
+            "than on the hopper")
+
+
 def hourglass(m: int, phi: float, theta_w: float) -> float:
     """Hour-glass V/√(g D) (Davidson & Nedderman 1973): smooth walls, f ≡ 1, U² = g r_0 cos θ Λ on each ray.
 

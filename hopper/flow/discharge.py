@@ -242,10 +242,13 @@ def discharge_checked(model: str, *, geometry: str, phi: float, phi_w: float, ha
     except NotApplicable as exc:
         value = mass = volume = None
         reason = str(exc)
-    caveat = steep_wall_caveat(half_angle) if value is not None else None
+    caveats = () if value is None else tuple(c for c in (
+        steep_wall_caveat(half_angle),
+        correlations.hourglass_limit_caveat(M_OF[geometry], math.radians(phi)) if model == "hourglass" else None,
+    ) if c)
     return DischargeResult(
         model, geometry, phi, phi_w, half_angle, outlet, density, particle_diameter, g,
-        value, mass, volume, reason, time.perf_counter() - start, (caveat,) if caveat else (), annulus_k,
+        value, mass, volume, reason, time.perf_counter() - start, caveats, annulus_k,
     )
 
 

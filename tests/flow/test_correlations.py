@@ -49,6 +49,17 @@ def test_hourglass_needs_a_large_enough_passive_ratio(m, phi_deg):
         c.hourglass(m, math.radians(phi_deg), 0.3)
 
 
+@pytest.mark.parametrize("m, limit_deg", [(1, 11.537), (0, 19.471)])
+def test_hourglass_caveats_a_rate_that_rests_on_phi_near_its_limit(m, limit_deg):
+    """The limit is sin φ = 1/(2m+3); just above it √Λ falls by more than the threshold per degree, far above it by
+    less (Λ(35°) → Λ(36°) moves √Λ by under 5 %), and the caveat names the limit."""
+    just_above = c.hourglass_limit_caveat(m, math.radians(limit_deg + 0.5))
+    assert just_above is not None and f"φ = {limit_deg:.1f}°" in just_above
+    assert c.hourglass_limit_caveat(m, math.radians(35.0)) is None
+    lam = [c.hourglass_speed_number(m, math.radians(p)) for p in (35.0, 36.0)]
+    assert 1 - math.sqrt(lam[1] / lam[0]) < c.HOURGLASS_SENSITIVITY / 2
+
+
 @pytest.mark.parametrize("m", [1, 0])
 def test_hourglass_tends_to_a_finite_narrow_hopper_limit(m):
     """θ_w → 0: the cap flattens, 2^m J/sin^(m+1) θ_w → 1, so V/√(gD) → √(Λ/(2θ_w)) (r_e grows like 1/θ_w)."""
