@@ -20,6 +20,8 @@ FORMATS = ("markdown", "csv", "json")
 KINDS = ("critical", "discharge", "wall-stress", "flow-factor")
 #: a cell without a value in the Markdown table, and in the captions that say why (empty in CSV, null in JSON)
 MISSING = "—"
+AXIS_NAMES = {"phi_deg": "φ [deg]", "phi_w_deg": "φ_w [deg]", "half_angle_deg": "half-angle [deg]"}
+"""How the Markdown grid names the axes whose CSV and JSON keys are these."""
 MAX_RANGE_POINTS = 10_000
 MAX_TABLE_SECONDS = 60.0
 """The most computing a table or a design chart may plan (CPU seconds on the 2-core development machine): its cells
@@ -190,7 +192,8 @@ class Table:
         def cell(v):
             return MISSING if v is None else f"{v:.{digits}g}"
 
-        head = f"| {self.row_label} \\ {self.column_label} | " + " | ".join(map(label, self.columns)) + " |"
+        head = (f"| {AXIS_NAMES.get(self.row_label, self.row_label)} \\ "
+                f"{AXIS_NAMES.get(self.column_label, self.column_label)} | " + " | ".join(map(label, self.columns)) + " |")
         rule = "|" + "---|" * (len(self.columns) + 1)
         body = [f"| {label(r)} | " + " | ".join(cell(v) for v in cells) + " |"
                 for r, cells in zip(self.rows, self.values)]
@@ -244,15 +247,15 @@ def critical_table(phis, phi_ws, geometry: str = "cone") -> Table:
     _check_wall_frictions(phi_ws)
     if geometry == "wedge":
         values, reasons = _grid(phis, phi_ws, lambda p, pw: chart_limit(p, pw, "wedge").critical_half_angle)
-        legend = f" (Jenike's plane-flow chart, pixel-read); {MISSING}: off the chart, or phi_w >= phi"
+        legend = f" (Jenike's plane-flow chart, pixel-read); {MISSING}: off the chart, or φ_w ≥ φ"
         source = "hopper.stress.jenike_chart.chart_limit"
     else:
         values, reasons = _grid(phis, phi_ws, lambda p, pw: _limit(p, pw))
-        legend = f"; {MISSING}: no limit (the field exists to 89.9° or at no angle), or phi_w >= phi"
+        legend = f"; {MISSING}: no limit (the field exists to 89.9° or at no angle), or φ_w ≥ φ"
         source = "hopper.stress.limits.critical_half_angle"
     return Table(
         f"Critical half-angle, {geometry}", "phi_deg", "phi_w_deg", tuple(phis), tuple(phi_ws), values,
-        f"theta_c in degrees from the vertical{legend} (reasons in the JSON)", {"geometry": geometry, "source": source},
+        f"θ_c in degrees from the vertical{legend} (reasons in the JSON)", {"geometry": geometry, "source": source},
         reasons,
     )
 
@@ -290,9 +293,9 @@ def discharge_table(half_angles, phi_ws, phi: float, model: str = "mcjs", geomet
             f", {'D' if geometry == 'cone' else 'B'}/d = {outlet / particle_diameter:.3g} (outlet {outlet:g} m, "
             f"d = {particle_diameter:g} m, size term k = {annulus_k:g})")
     return Table(
-        f"Dimensionless discharge, {model}, {geometry}, phi = {phi:g}°{size}", "half_angle_deg", "phi_w_deg",
+        f"Dimensionless discharge, {model}, {geometry}, φ = {phi:g}°{size}", "half_angle_deg", "phi_w_deg",
         tuple(half_angles), tuple(phi_ws), values,
-        ("V/sqrt(g d_o)" if geometry == "cone" else "V/sqrt(g B)") + f"; {MISSING}: the model does not apply",
+        ("V/√(g d_o)" if geometry == "cone" else "V/√(g B)") + f"; {MISSING}: the model does not apply",
         {"model": model, "geometry": geometry, "phi": phi, "outlet": outlet, "particle_diameter": particle_diameter,
          "annulus_k": annulus_k if particle_diameter is not None else None},
         reasons,
@@ -316,11 +319,11 @@ def wall_stress_table(half_angles, phi_ws, phi: float, geometry: str = "cone", q
     check_size(half_angles, phi_ws, "wall-stress")
     _check_wall_frictions(phi_ws)
     values, reasons = _grid(half_angles, phi_ws, cell)
-    symbol = "sigma_n" if quantity == "normal" else "tau_w"
+    symbol = "σ_n" if quantity == "normal" else "τ_w"
     return Table(
-        f"Wall {quantity} stress coefficient, {geometry}, phi = {phi:g}°", "half_angle_deg", "phi_w_deg",
+        f"Wall {quantity} stress coefficient, {geometry}, φ = {phi:g}°", "half_angle_deg", "phi_w_deg",
         tuple(half_angles), tuple(phi_ws), values,
-        f"{symbol}/(rho_b g r), r = slant distance from the apex; {MISSING}: no radial field, or phi_w >= phi",
+        f"{symbol}/(ρ_b g r), r = slant distance from the apex; {MISSING}: no radial field, or φ_w ≥ φ",
         {"geometry": geometry, "phi": phi, "quantity": quantity, "source": "hopper.stress.radial (docs/reference.md §2.4)"},
         reasons,
     )
@@ -335,9 +338,9 @@ def flow_factor_table(half_angles, phi_ws, phi: float, geometry: str = "cone") -
     _check_wall_frictions(phi_ws)
     values, reasons = _grid(half_angles, phi_ws, lambda t, pw: flow_factor(phi, pw, t, geometry).flow_factor)
     return Table(
-        f"Flow factor, {geometry}, phi = {phi:g}°", "half_angle_deg", "phi_w_deg", tuple(half_angles), tuple(phi_ws),
+        f"Flow factor, {geometry}, φ = {phi:g}°", "half_angle_deg", "phi_w_deg", tuple(half_angles), tuple(phi_ws),
         values,
-        f"ff = H(θ)(1 + sin φ) s(θ_w)/(2 sin θ_w); {MISSING}: no radial field (funnel flow) or phi_w >= phi",
+        f"ff = H(θ)(1 + sin φ) s(θ_w)/(2 sin θ_w); {MISSING}: no radial field (funnel flow) or φ_w ≥ φ",
         {"geometry": geometry, "phi": phi, "source": "hopper.outlet.arching.flow_factor (docs/reference.md §12.1)"},
         reasons,
     )

@@ -99,7 +99,7 @@ def test_csv_round_trip_is_exact_for_any_values(cells):
 def test_markdown_shape():
     text = _sample().to_markdown()
     lines = text.splitlines()
-    assert lines[2].startswith("| half_angle_deg \\ phi_w_deg | 1 | 2 | 3 |") and "—" in lines[4]
+    assert lines[2].startswith("| half-angle [deg] \\ φ_w [deg] | 1 | 2 | 3 |") and "—" in lines[4]
     assert len(lines) == 6
 
 

@@ -120,8 +120,8 @@ def format_bench(result: DischargeBench) -> str:
     angles = result.half_angles_deg
     head = " ".join(f"{'θ_w=' + format(t, 'g') + '°':>16}" for t in angles)
     lines = [
-        f"{result.geometry}, phi = {result.phi_deg:g}°, phi_w = {result.phi_w_deg:g}°; "
-        f"V/sqrt(g D) and (difference from mcjs)",
+        f"{result.geometry}, φ = {result.phi_deg:g}°, φ_w = {result.phi_w_deg:g}°; "
+        f"{'V/√(g D)' if result.geometry == 'cone' else 'V/√(g B)'} and (difference from mcjs)",
         f"{'model':<10} {'time/eval':>11} {head}",
     ]
     for b in result.models:

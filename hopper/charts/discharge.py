@@ -51,7 +51,7 @@ def discharge_chart(phis=(20.0, 25.0), phi_w: float = 15.0, geometry: str = "con
             label = model if model in PHI_INDEPENDENT else f"{model}, φ = {phi:.3g}°"
             if points:
                 score = measured.score(
-                    f"{model} (phi = {phi:g})",
+                    f"{model} (φ = {phi:g}°)",
                     lambda t, m=model, p=phi: dimensionless(m, geometry, p, phi_w, t, outlet, particle_diameter,
                                                                 annulus_k),
                     points)

@@ -63,7 +63,8 @@ CASE = options(GEOMETRY, PHI, PHI_W, HALF_ANGLE)
 
 
 def output(default: str | None = None, what: str = "image file; the format from its extension: .png, .svg or .pdf"):
-    """-o/--output FILE: every file a command writes (required when there is no sensible default)."""
+    """-o/--output FILE: the file a command's result goes to (required when there is no sensible default); side files
+    have named options (design --report, dem run --checkpoint)."""
     if default is None:
         return click.option("--output", "-o", required=True, metavar="FILE", help=what)
     return click.option("--output", "-o", default=default, show_default=True, metavar="FILE", help=what)

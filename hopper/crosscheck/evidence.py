@@ -156,7 +156,8 @@ def markdown(rows: list[dict]) -> str:
         return f"{100 * row['rms_relative_error']:.1f} % ({row['points_scored']})"
 
     keyed = {(r["source"], r["flow_pattern"], r["model"], r["size_term"]): r for r in rows}
-    lines = ["| sweep (DEM, D/d) | flow | model | RMS error without size term (points) | with size term, k = 1.5 |",
+    lines = ["| sweep (DEM: material, half-angles, D/d or B/d) | flow | model | RMS error without size term (points) "
+             "| with size term, k = 1.5 |",
              "|---|---|---|---|---|"]
     seen = []
     for r in rows:
@@ -164,7 +165,9 @@ def markdown(rows: list[dict]) -> str:
         if key in seen:
             continue
         seen.append(key)
-        scene = f"{r['geometry']} φ = {r['phi']:.1f}°, φ_w = {r['phi_w']:.1f}°, D/d = {r['outlet_over_diameter']:.3g}"
+        lo, hi = r["half_angle_min"], r["half_angle_max"]
+        scene = (f"{r['geometry']} φ = {r['phi']:.1f}°, φ_w = {r['phi_w']:.1f}°, " + (f"{lo:g}°" if lo == hi else
+                 f"{lo:g}°–{hi:g}°") + f", {'D' if r['geometry'] == 'cone' else 'B'}/d = {r['outlet_over_diameter']:.3g}")
         before = keyed.get((*key, "off"), keyed.get((*key, "on")))
         lines.append(f"| {scene} | {r['flow_pattern']} | {r['model']} | {pct(before)} | {pct(keyed.get((*key, 'on')))} |")
     return "\n".join(lines)

@@ -79,7 +79,7 @@ def read_points(path: str | Path) -> list[MeasuredPoint]:
             value = validation.finite(f"{where} dimensionless_discharge", row["dimensionless_discharge"])
             if not DISCHARGE_RANGE[0] <= value <= DISCHARGE_RANGE[1]:
                 raise InvalidInput(f"{where}: dimensionless_discharge = {value:g} is outside [{DISCHARGE_RANGE[0]:g}, "
-                                   f"{DISCHARGE_RANGE[1]:g}] (V/sqrt(g D) is of order one)")
+                                   f"{DISCHARGE_RANGE[1]:g}] (V/√(g D) is of order one)")
             error = (row.get("error") or "").strip()
             error = None if not error else validation.finite(f"{where} error", error)
             if error is not None and error < 0:

@@ -19,7 +19,7 @@ def test_curves_labels_and_scores():
     assert ax.get_xlabel().startswith("hopper half-angle") and "V/√(g d_o)" in ax.get_ylabel()
     mcjs = [line for line in ax.lines if line.get_label().startswith("mcjs, φ = 25°")][0]
     assert mcjs.get_ydata()[1] == pytest.approx(dimensionless("mcjs", "cone", 25.0, 15.0, 20.0))
-    score = {s.model: s for s in chart.scores}["mcjs (phi = 25)"]
+    score = {s.model: s for s in chart.scores}["mcjs (φ = 25°)"]
     errors = [(dimensionless("mcjs", "cone", 25.0, 15.0, p.half_angle_deg) - p.dimensionless_discharge)
               / p.dimensionless_discharge for p in SYNTHETIC]
     assert score.rms_relative_error == pytest.approx(np.sqrt(np.mean(np.square(errors))))

@@ -64,7 +64,9 @@ def test_the_evidence_table_command(tmp_path):
     from hopper.crosscheck.evidence import markdown, regenerate
 
     assert result.output.rstrip("\n") == markdown(regenerate())  # the package's evidence, as the table
-    assert "| cone φ = 23.6°, φ_w = 14.8°, D/d = 8 | mass | mcjs |" in result.output
+    assert "| cone φ = 23.6°, φ_w = 14.8°, 10°–35°, D/d = 8 | mass | mcjs |" in result.output
+    labels = [tuple(line.split("|")[1:4]) for line in result.output.splitlines()[2:]]
+    assert len(set(labels)) == len(labels)  # each row names its sweep: no two rows read alike
     assert out.read_text().startswith("geometry,flow_pattern,phi")
 
 

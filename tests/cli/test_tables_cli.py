@@ -23,7 +23,7 @@ def test_discharge_table_csv_and_json_agree():
 
 def test_critical_markdown():
     result = run("critical", "--phi", "30:40:10", "--phi-w", "10")
-    assert result.exit_code == 0 and "| phi_deg \\ phi_w_deg | 10 |" in result.output
+    assert result.exit_code == 0 and "| φ [deg] \\ φ_w [deg] | 10 |" in result.output
 
 
 @pytest.mark.parametrize("args", [["nonsense"], ["discharge", "--phi", "20:30:5"], ["critical", "--phi-w", "1:2"],
