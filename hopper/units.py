@@ -18,6 +18,9 @@ from typing import Any
 
 DIMENSIONLESS = "1"
 TEXT = "text"
+AS_GIVEN = "as given"
+"""A key whose value is an input document in its own units (a DEM scene's tables, SI or reduced as its file says;
+hopper/dem/scene.py): its keys are the scene file's, not this vocabulary's, and are not walked."""
 
 #: plane flow (wedge, 2D DEM): the unit of an extensive quantity per metre of depth
 PER_DEPTH = {"kg/s": "kg/(s·m)", "m³/s": "m²/s", "kg": "kg/m", "N": "N/m", "N/m": "N/m²"}
@@ -95,7 +98,7 @@ UNITS: dict[str, str | tuple[str, ...]] = {
     "rathole_consolidation_stress": "kPa", "rathole_function": DIMENSIONLESS, "rathole_flow_factor": DIMENSIONLESS,
     "time_after_field": "s", "chart_points_with_values": DIMENSIONLESS,
     # ------------------------------------------------------------------ design (hopper design)
-    "scene": TEXT, "scene_file": TEXT, "material_name": TEXT, "material_source": TEXT, "bulk_density": "kg/m³",
+    "scene": TEXT, "dem_scene": AS_GIVEN, "scene_file": TEXT, "material_name": TEXT, "material_source": TEXT, "bulk_density": "kg/m³",
     "particle_density": "kg/m³", "fluid_density": "kg/m³", "fluid_viscosity": "Pa s", "analysis": TEXT,
     "flow_pattern_result": TEXT, "discharge": TEXT, "wall_loads": TEXT, "outlet_design": TEXT,
     "funnel_flow": TEXT, "regime": TEXT, "dem": TEXT, "margin_error": "deg", "spread": DIMENSIONLESS,
@@ -130,7 +133,8 @@ def _keys(data: Any) -> Iterable[str]:
             if key == "units":
                 continue
             yield key
-            yield from _keys(value)
+            if UNITS.get(key) != AS_GIVEN:
+                yield from _keys(value)
     elif isinstance(data, (list, tuple)):
         for value in data:
             yield from _keys(value)
@@ -143,7 +147,7 @@ def units_of(data: Mapping, plane: bool = False) -> dict[str, str]:
         unit = UNITS.get(key)
         if isinstance(unit, tuple):
             unit = unit[0]
-        if unit is None or unit in (DIMENSIONLESS, TEXT):
+        if unit is None or unit in (DIMENSIONLESS, TEXT, AS_GIVEN):
             continue
         out[key] = PER_DEPTH.get(unit, unit) if plane else unit
     return dict(sorted(out.items()))
@@ -166,6 +170,7 @@ UNITS.update({
     "flow_pattern": TEXT, "flow_pattern_metric": DIMENSIONLESS, "flow_pattern_metric_error": DIMENSIONLESS, "flow_pattern_reason": TEXT,
     "flow_pattern_metric_definition": TEXT, "mass_flow_threshold": DIMENSIONLESS, "slab_ratios": DIMENSIONLESS,
     "beverloo": TEXT, "k": DIMENSIONLESS, "rose_tanaka": TEXT, "bulk_solid_fraction": DIMENSIONLESS,
+    "settle_kinetic_energy": DIMENSIONLESS, "settle_kinetic_energy_threshold": DIMENSIONLESS, "settled": TEXT,
     "particle_steps_per_second": "1/s", "settle_particle_steps_per_second": "1/s",
     "discharge_particle_steps_per_second": "1/s", "wall_time": "s", "steps": DIMENSIONLESS, "dt": "s",
     "collision_time": "s", "particles": DIMENSIONLESS, "discharged_mass": "kg", "discharged_fraction": DIMENSIONLESS,

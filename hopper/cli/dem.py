@@ -160,6 +160,7 @@ def dem_run(ctx: click.Context, scene_file: str, as_json: bool, dump_dir: str | 
         from hopper.dem.measure import fields_csv
 
         write_text(os.path.join(dump_dir, "fields.csv"), fields_csv(fields), "fields.csv")
+    data["dem_scene"] = scene.to_dict()  # the model's parameters with the result, defaults filled in, in its units
     emit(data, as_json, format_run(data, scene.plane_flow), plane=scene.plane_flow)
     if data["mass_flow_rate"] is None:
         ctx.exit(EXIT_NO_RATE)

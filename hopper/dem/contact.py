@@ -86,6 +86,14 @@ def collision_time_eq13_2(m_p: float, K: float, C: float) -> float:
     return math.pi * m_p / math.sqrt(2.0 * m_p * K - C * C)
 
 
+RATIO_LIMITS = {"tangential_stiffness_ratio": 100.0, "rolling_stiffness_ratio": 100.0,
+                "tangential_damping_ratio": 5.0, "rolling_damping_ratio": 5.0}
+"""The largest ratios a contact law takes (choices, with margin) [D]: the time step resolves the normal spring,
+t_c/50 by default, so a tangential or rolling spring K_t = r K acting on the contact's rolling-and-sliding mass
+(about m/3.5 for spheres) stays stable (ω_t dt < 2) to r ≈ 500, and a dashpot C_t = r C (C ≤ critical) to r ≈ 9;
+beyond that the run's positions overflow to NaN. Defaults: 2/7 and 0.5 (LAMMPS's γ_t = γ_n/2)."""
+
+
 @dataclass(frozen=True)
 class ContactLaw:
     """One contact law (particle–particle or particle–wall).
@@ -143,6 +151,10 @@ class ContactLaw:
                     "rolling_damping_ratio"):
             if finite(key, getattr(self, key)) < 0:
                 raise InvalidInput(f"{key} must not be negative, got {getattr(self, key):g}")
+        for key, most in RATIO_LIMITS.items():
+            if getattr(self, key) > most:
+                raise InvalidInput(f"{key} = {getattr(self, key):g} is above {most:g}: the explicit time step no "
+                                   "longer resolves the spring or dashpot it scales")
         for key, allowed in (("friction_limit", FRICTION_LIMITS), ("dashpot_onset", DASHPOT_ONSETS),
                              ("torque_arm", TORQUE_ARMS), ("tangential_history", TANGENTIAL_HISTORIES)):
             if getattr(self, key) not in allowed:

@@ -120,7 +120,18 @@ class DemResult:
     discharged_mass: float
     discharged_fraction: float
     scene: dict
+    settle_kinetic_energy: float | None = None
+    settle_kinetic_energy_threshold: float | None = None
     fields: dict | None = field(default=None, compare=False, repr=False)
+
+    @property
+    def settled(self) -> bool | None:
+        """Whether the fill met the settling criterion (kinetic energy per particle below fill.ke_threshold, in
+        units of m g d) when the outlet opened; None where that is not known (a checkpoint written before it was
+        recorded, or the outlet never opened)."""
+        if self.settle_kinetic_energy is None or self.settle_kinetic_energy_threshold is None:
+            return None
+        return self.settle_kinetic_energy < self.settle_kinetic_energy_threshold
 
     @property
     def measured(self) -> bool:
@@ -131,6 +142,7 @@ class DemResult:
         d["window"] = list(self.window) if self.window is not None else None
         d["slab_ratios"] = list(self.slab_ratios)
         d["beverloo"] = [dict(b) for b in self.beverloo]
+        d["settled"] = self.settled
         d["flow_pattern_metric_definition"] = ("mass-flow index: mean over height slabs of the wall-band / "
                                                "centre-band mean speed; mass flow if >= mass_flow_threshold")
         d["model"] = "dem"
@@ -154,8 +166,8 @@ def format_run(r: dict, plane: bool) -> str:
     bev = {(b["k"], b["rose_tanaka"]): b for b in r["beverloo"]}
     lo, hi, rt = bev[(1.5, False)], bev[(1.0, False)], bev[(1.5, True)]
     if lo["applies"] or hi["applies"]:
-        beverloo = (f"{_g(lo['mass_flow_rate'])} - {_g(hi['mass_flow_rate'])} {unit}  (flat bottom; with the "
-                    f"Rose-Tanaka hopper factor {_g(rt['mass_flow_rate'])}; bulk solid fraction "
+        beverloo = (f"{_g(lo['mass_flow_rate'])} - {_g(hi['mass_flow_rate'])} {unit}  (flat bottom; k = 1.5 with "
+                    f"the Rose-Tanaka hopper factor: {_g(rt['mass_flow_rate'])} {unit}; bulk solid fraction "
                     f"{_g(r['bulk_solid_fraction'], '.3f')})")
     else:
         beverloo = f"does not apply: {hi['reason']}"
@@ -180,7 +192,16 @@ def format_run(r: dict, plane: bool) -> str:
         f"engine                {r['engine']}"
         + (f" on {r['ranks']} MPI ranks; deck {r['deck']}" if r["engine"] == "lammps" else ""),
     ]
+    if r.get("settled") is False:
+        lines.append(f"caveat: {unsettled_caveat(r['settle_kinetic_energy'], r['settle_kinetic_energy_threshold'])}")
     return "\n".join(lines)
+
+
+def unsettled_caveat(energy: float, threshold: float) -> str:
+    """Why a run whose outlet opened on a fill still moving is not the discharge of a settled bed."""
+    return (f"the fill had not settled when the outlet opened: its kinetic energy per particle was {energy:.3g} m g d, "
+            f"above fill.ke_threshold = {threshold:.3g} (fill.settle_steps or fill.settle_time_max ended the settling "
+            "first); the rate and the flow pattern are those of a bed still moving: settle longer")
 
 
 def _rate(work: float, seconds: float) -> float | None:
@@ -199,6 +220,7 @@ class Simulation:
         self.crossed0 = 0.0
         self.removed0 = 0.0
         self.bulk_fraction: float | None = None
+        self.settle_energy: float | None = None  # kinetic energy per particle / (m g d) when the outlet opened
         self.series_t: list[float] = []
         self.series_m: list[float] = []
         self.series_removed: list[float] = []
@@ -237,11 +259,17 @@ class Simulation:
             return True
         if sc.fill["settle_steps"] is not None or s.step * s.dt < self.free_fall:
             return False
+        energy = self._kinetic_energy()
+        return energy is None or energy < sc.fill["ke_threshold"]  # all lost (through the plug): let _check_fill say so
+
+    def _kinetic_energy(self) -> float | None:
+        """The fill's kinetic energy per particle in play over m g d (m the mean mass, d the mean diameter), the
+        settling criterion's measure (fill.ke_threshold); None with no particle in play."""
+        s, sc = self.system, self.scene
         m = s.arrays["mass"][s.in_play()]
-        if len(m) == 0:  # all lost (through the plug): open, and let _check_fill say so
-            return True
-        scale = float(np.mean(m)) * sc.gravity * sc.diameter
-        return s.kinetic_energy() / (len(m) * scale) < sc.fill["ke_threshold"]
+        if len(m) == 0:
+            return None
+        return s.kinetic_energy() / (len(m) * float(np.mean(m)) * sc.gravity * sc.diameter)
 
     def _check_fill(self) -> None:
         """The settled fill, before the plug is removed: every particle still inside the walls and no contact
@@ -275,6 +303,7 @@ class Simulation:
         s, sc = self.system, self.scene
         a = s.arrays
         self._check_fill()
+        self.settle_energy = self._kinetic_energy()
         s.set_wall_enabled(sc.plug_index, False)
         self.phase = "discharge"
         self.open_step = s.step
@@ -508,7 +537,9 @@ class Simulation:
             wall_time=wall, steps=s.step, dt=s.dt, collision_time=self.tc, particles=sc.count,
             discharged_mass=self.series_m[-1] / per_depth if self.series_m else 0.0,
             discharged_fraction=self.discharged_fraction(),
-            scene=sc.to_dict(), fields=measure.fields(acc, self.layout, depth=sc.plane_depth) if meas["fields"] else None)
+            scene=sc.to_dict(), settle_kinetic_energy=self.settle_energy,
+            settle_kinetic_energy_threshold=sc.fill["ke_threshold"],
+            fields=measure.fields(acc, self.layout, depth=sc.plane_depth) if meas["fields"] else None)
 
     # ------------------------------------------------------------------ checkpoint
     def state_dict(self) -> dict[str, np.ndarray]:
@@ -518,8 +549,8 @@ class Simulation:
             meta_scene=np.array(self.scene.fingerprint()), meta_phase=np.array(self.phase),
             meta_status=np.array(self.stop),
             meta_scalars=np.array([self.open_step, self.m0, self.crossed0, self.removed0,
-                                   -1.0 if self.bulk_fraction is None else self.bulk_fraction, self.next_dump],
-                                  float),
+                                   -1.0 if self.bulk_fraction is None else self.bulk_fraction, self.next_dump,
+                                   -1.0 if self.settle_energy is None else self.settle_energy], float),
             meta_series=np.array([self.series_t, self.series_m, self.series_removed], float).reshape(3, -1),
             meta_timers=np.array([self.timers["settle"], self.timers["discharge"]], float),
             meta_epoch_keys=np.array(sorted(self.epochs), np.int64),
@@ -551,9 +582,12 @@ class Simulation:
         sim.phase = str(data["meta_phase"])
         sim.stop = str(data["meta_status"])
         sc = data["meta_scalars"]
+        if len(sc) not in (6, 7):
+            raise InvalidInput(f"{where}: meta_scalars holds {len(sc)} values, expected 6 or 7")
         sim.open_step, sim.m0, sim.crossed0, sim.removed0 = int(sc[0]), *map(float, sc[1:4])
         sim.bulk_fraction = None if sc[4] < 0 else float(sc[4])
         sim.next_dump = int(sc[5])
+        sim.settle_energy = float(sc[6]) if len(sc) > 6 and sc[6] >= 0 else None  # not in older checkpoints
         ser = data["meta_series"]
         sim.series_t, sim.series_m, sim.series_removed = (list(map(float, r)) for r in ser)
         tm = data["meta_timers"]
@@ -566,7 +600,8 @@ class Simulation:
 
 # ---------------------------------------------------------------------- checkpoint validation
 _VARIABLE = {"sys_nb_j": 0, "sys_nb_slot": 0, "sys_ph": 0, "sys_pfree": 0, "sys_wph": 0, "sys_wfree": 0,
-             "meta_series": 1, "meta_epoch_keys": 0, "meta_epochs": 0}
+             "meta_series": 1, "meta_epoch_keys": 0, "meta_epochs": 0,
+             "meta_scalars": 0}  # 6 scalars in checkpoints written before the settle energy was recorded, 7 since
 """Arrays whose length along this axis depends on the state (the others have the shapes of a fresh run)."""
 _CONSTANT = ("pp", "pw", "sim", "g", "ins")
 """System arrays fixed by the scene: a checkpoint must hold exactly the values a fresh build computes."""

@@ -44,6 +44,8 @@ def test_examples_load(path):
     ({"wall_contact__rolling_friction": -1.0}, "wall_contact.rolling_friction"),
     ({"contact__rolling_stiffness_ratio": -1.0}, "contact.rolling_stiffness_ratio"),
     ({"contact__rolling_damping_ratio": "0.5"}, "contact.rolling_damping_ratio"),
+    ({"contact__tangential_damping_ratio": 1e308}, "contact.tangential_damping_ratio"),  # NaN positions at once
+    ({"contact__rolling_stiffness_ratio": 1e3}, "contact.rolling_stiffness_ratio"),  # beyond the step's stability
     ({"scene__dimension": 4}, "scene.dimension"),
     ({"fill__radius": 20.0}, "fill.radius"),  # particles would overlap the walls
     ({"fill__bottom": 0.1}, "fill.bottom"),  # particles would overlap the plug

@@ -212,6 +212,27 @@ def test_a_clogged_outlet_gives_no_rate_and_says_so():
     assert r.flow_pattern == "undetermined" and "no samples" in r.flow_pattern_reason
 
 
+def test_a_fill_opened_before_it_settled_says_so(tmp_path):
+    """fill.settle_steps = 3000 (a quarter of a free-fall time) opens the outlet while the poured fill still falls: the kinetic energy per particle at
+    the opening is far above fill.ke_threshold, the result is not `settled` and its text says so. The criterion's own
+    settling meets the threshold. A checkpoint of the older layout (six scalars) resumes with `settled` unknown."""
+    from hopper.dem.simulate import format_run
+
+    early = Simulation(scene(fill__settle_steps=3000, run__discharge_time=2.0)).run()
+    assert early.settled is False and early.settle_kinetic_energy > 10 * early.settle_kinetic_energy_threshold
+    text = format_run({**early.to_dict(), "engine": "hopper"}, plane=True)
+    assert "caveat: the fill had not settled when the outlet opened" in text
+    sim = Simulation(scene(run__discharge_time=2.0))
+    settled = sim.run()
+    assert settled.settled is True and settled.settle_kinetic_energy < 1e-3
+    assert "had not settled" not in format_run({**settled.to_dict(), "engine": "hopper"}, plane=True)
+    path = str(tmp_path / "old.npz")
+    state = sim.state_dict()
+    state["meta_scalars"] = state["meta_scalars"][:6]
+    np.savez(path, **state)
+    assert Simulation.resume(sim.scene, path).result().settled is None
+
+
 def test_a_flow_that_stops_beside_the_outlet_is_stalled():
     """A flat-bottomed bin keeps a heap on its floor beside the outlet: with the window's end at 100 % of the
     contents the window is never reached, and the run says the flow stopped (not that the outlet clogged)."""
