@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass, field
 
 from hopper import validation
+from hopper.defaults import GEOMETRY_M
 from hopper.errors import (InvalidInput, NoMassFlowLimit, NoRadialField, NonFiniteResult, NotApplicable, OutsideChart,
                            RougherWall)
 from hopper.flow.correlations import BEVERLOO_K_SPHERES
@@ -235,29 +236,53 @@ def _grid(rows, columns, cell) -> tuple[tuple[tuple[float | None, ...], ...], tu
     return tuple(tuple(v for v, _ in row) for row in cells), reasons if any(w for r in reasons for w in r) else ()
 
 
-def critical_table(phis, phi_ws, geometry: str = "cone") -> Table:
-    """Critical (mass-flow) half-angle θ_c in degrees over φ (rows) × φ_w (columns): a cone's from
-    hopper.stress.limits (the radial field's existence limit), a wedge's from Jenike's plane-flow boundary lines
-    (hopper.stress.jenike_chart; the radial field gives no plane-flow limit, docs/reference.md §3.3). Each empty cell
-    has its reason in `reasons`."""
+CRITERIA = ("lowest", "existence")
+"""What a cone's critical table gives: `lowest`, the half-angle below which every mass-flow criterion gives mass
+flow (the lower end of their spread, hopper.stress.criteria; what `hopper design` calls mass flow), or `existence`,
+the radial field's existence limit alone (Jenike's criterion, the spread's upper end below φ ≈ 28°)."""
+
+
+def critical_table(phis, phi_ws, geometry: str = "cone", criterion: str = "lowest") -> Table:
+    """Critical (mass-flow) half-angle θ_c in degrees over φ (rows) × φ_w (columns). A cone's by `criterion`
+    (CRITERIA): the lowest of the criteria (hopper.stress.criteria: the field's existence and velocity limits,
+    Arnold–McLean, Jenike's chart), or the radial field's existence limit (hopper.stress.limits); a wedge's from
+    Jenike's plane-flow boundary lines (hopper.stress.jenike_chart; the radial field gives no plane-flow limit,
+    docs/reference.md §3.3). Each empty cell has its reason in `reasons`."""
     from hopper.stress.jenike_chart import chart_limit
 
     geometry = validation.geometry(geometry)
+    if criterion not in CRITERIA:
+        raise InvalidInput(f"criterion must be one of {', '.join(CRITERIA)}, got {criterion!r}")
     check_size(phis, phi_ws, "critical")
     _check_wall_frictions(phi_ws)
     if geometry == "wedge":
         values, reasons = _grid(phis, phi_ws, lambda p, pw: chart_limit(p, pw, "wedge").critical_half_angle)
         legend = f" (Jenike's plane-flow chart, pixel-read); {MISSING}: off the chart, or φ_w ≥ φ"
-        source = "hopper.stress.jenike_chart.chart_limit"
+        source, title = "hopper.stress.jenike_chart.chart_limit", "Critical half-angle, wedge"
+    elif criterion == "lowest":
+        values, reasons = _grid(phis, phi_ws, _lowest_limit)
+        legend = (f"; every mass-flow criterion gives mass flow below it; {MISSING}: no criterion gives a limit (no "
+                  "radial field at any half-angle), or φ_w ≥ φ")
+        source, title = "hopper.stress.criteria.mass_flow_criteria", "Critical half-angle, cone, lowest of the criteria"
     else:
         values, reasons = _grid(phis, phi_ws, lambda p, pw: _limit(p, pw))
-        legend = f"; {MISSING}: no limit (the field exists to 89.9° or at no angle), or φ_w ≥ φ"
-        source = "hopper.stress.limits.critical_half_angle"
+        legend = (f"; the largest with a radial field, several degrees above Jenike's chart below φ ≈ 28°; {MISSING}: "
+                  "no limit (the field exists to 89.9° or at no angle), or φ_w ≥ φ")
+        source, title = "hopper.stress.limits.critical_half_angle", "Critical half-angle, cone, radial-field existence"
     return Table(
-        f"Critical half-angle, {geometry}", "phi_deg", "phi_w_deg", tuple(phis), tuple(phi_ws), values,
-        f"θ_c in degrees from the vertical{legend} (reasons in the JSON)", {"geometry": geometry, "source": source},
+        title, "phi_deg", "phi_w_deg", tuple(phis), tuple(phi_ws), values,
+        f"θ_c in degrees from the vertical{legend} (reasons in the JSON)",
+        {"geometry": geometry, "source": source, **({"criterion": criterion} if geometry == "cone" else {})},
         reasons,
     )
+
+
+@functools.lru_cache(maxsize=4096)
+def _lowest_limit(phi: float, phi_w: float) -> float:
+    """The lower end of the cone's mass-flow criteria (deg; hopper.stress.criteria.lowest_limit), cached."""
+    from hopper.stress.criteria import lowest_limit
+
+    return lowest_limit(*validation.friction_pair(phi, phi_w))
 
 
 @functools.lru_cache(maxsize=4096)
@@ -273,6 +298,7 @@ def clear_caches() -> None:
     from hopper.stress.limits import existence_limit
 
     _limit.cache_clear()
+    _lowest_limit.cache_clear()
     existence_limit.cache_clear()
 
 
@@ -292,15 +318,38 @@ def discharge_table(half_angles, phi_ws, phi: float, model: str = "mcjs", geomet
     size = ("" if particle_diameter is None or outlet is None else
             f", {'D' if geometry == 'cone' else 'B'}/d = {outlet / particle_diameter:.3g} (outlet {outlet:g} m, "
             f"d = {particle_diameter:g} m, size term k = {annulus_k:g})")
+    notes = [c for c in (_hourglass_note(model, geometry, phi), _plane_flow_note(model, geometry)) if c]
     return Table(
         f"Dimensionless discharge, {model}, {geometry}, φ = {phi:g}°{size}", "half_angle_deg", "phi_w_deg",
         tuple(half_angles), tuple(phi_ws), values,
-        ("V/√(g d_o)" if geometry == "cone" else "V/√(g B)") + f"; {MISSING}: the model does not apply",
+        ("V/√(g d_o)" if geometry == "cone" else "V/√(g B)") + f"; {MISSING}: the model does not apply"
+        + "".join(f"; {n}" for n in notes),
         {"model": model, "geometry": geometry, "phi": phi, "outlet": outlet, "particle_diameter": particle_diameter,
          "annulus_k": annulus_k if particle_diameter is not None else None},
         reasons,
     )
 
+
+
+def _hourglass_note(model: str, geometry: str, phi: float) -> str | None:
+    """The hour-glass's caveat near its limit (hopper.flow.correlations.hourglass_limit_caveat; φ alone sets it)."""
+    from hopper.flow.correlations import hourglass_limit_caveat
+
+    if model != "hourglass":
+        return None
+    try:
+        return hourglass_limit_caveat(GEOMETRY_M[geometry], math.radians(phi))
+    except NotApplicable:
+        return None
+
+
+def _plane_flow_note(model: str, geometry: str) -> str | None:
+    """What a wedge's mass-flow models do beyond Jenike's plane-flow line (hopper.flow.discharge answers there)."""
+    if geometry != "wedge" or model not in ("mcjs", "johanson"):
+        return None
+    return (f"{model} assumes mass flow and answers beyond Jenike's plane-flow line (hopper table critical --geometry "
+            "wedge), where his chart says funnel flow (one 3D slot material's DEM sweep found mass flow to 65°, "
+            "docs/crosscheck.md)")
 
 
 def wall_stress_table(half_angles, phi_ws, phi: float, geometry: str = "cone", quantity: str = "normal") -> Table:
@@ -333,14 +382,21 @@ def flow_factor_table(half_angles, phi_ws, phi: float, geometry: str = "cone") -
     """Jenike's flow factor ff (hopper.outlet.arching, docs/reference.md §12.1) over θ_w (rows) × φ_w (columns) for
     one φ; none where there is no radial field (beyond the mass-flow limit: funnel flow)."""
     from hopper.outlet.arching import flow_factor
+    from hopper.outlet.design import plane_flow_check
+
+    def cell(t, pw):
+        if geometry == "wedge":  # beyond Jenike's plane-flow line: funnel flow, as `hopper outlet` finds it
+            plane_flow_check(phi, pw, t)
+        return flow_factor(phi, pw, t, geometry).flow_factor
 
     check_size(half_angles, phi_ws, "flow-factor")
     _check_wall_frictions(phi_ws)
-    values, reasons = _grid(half_angles, phi_ws, lambda t, pw: flow_factor(phi, pw, t, geometry).flow_factor)
+    values, reasons = _grid(half_angles, phi_ws, cell)
+    beyond = "no radial field" if geometry == "cone" else "beyond Jenike's plane-flow line, or no radial field"
     return Table(
         f"Flow factor, {geometry}, φ = {phi:g}°", "half_angle_deg", "phi_w_deg", tuple(half_angles), tuple(phi_ws),
         values,
-        f"ff = H(θ)(1 + sin φ) s(θ_w)/(2 sin θ_w); {MISSING}: no radial field (funnel flow) or φ_w ≥ φ",
+        f"ff = H(θ)(1 + sin φ) s(θ_w)/(2 sin θ_w); {MISSING}: {beyond} (funnel flow), or φ_w ≥ φ",
         {"geometry": geometry, "phi": phi, "source": "hopper.outlet.arching.flow_factor (docs/reference.md §12.1)"},
         reasons,
     )

@@ -57,13 +57,49 @@ def test_discharge_table_cells_are_the_models_values_and_none_beyond_the_limit()
 
 
 def test_critical_table_and_impossible_pairs():
-    t = tables.critical_table([30.0, 40.0], [10.0, 40.0])
+    t = tables.critical_table([30.0, 40.0], [10.0, 40.0], criterion="existence")
     assert t.values[0][0] == pytest.approx(critical_half_angle(30.0, 10.0))
     assert t.values[0][1] is None and t.values[1][1] is None    # φ_w ≥ φ
     wedge = tables.critical_table([40.0, 20.0], [15.0, 10.0], "wedge")  # Jenike's plane-flow lines, not the field
     assert wedge.values[0][0] == chart_limit(40.0, 15.0, "wedge").critical_half_angle
     assert wedge.values[1] == (None, None) and "25°–60°" in wedge.reasons[1][0]  # φ = 20°: off the charts
     assert t.reasons[0][1].startswith("phi_w = 40° must be smaller") and t.reasons[0][0] is None
+
+
+def test_the_cone_critical_table_gives_the_lowest_criterion_by_default():
+    """By default a cone's θ_c is the spread's lower end (below it every criterion gives mass flow): at φ = 25°,
+    φ_w = 15° Arnold–McLean's 40.16°, 6.3° below the existence limit 46.47° (docs/reference.md §3.6); at φ = 40°
+    the criteria agree within about half a degree."""
+    from hopper.stress.criteria import mass_flow_criteria
+
+    low = tables.critical_table([25.0, 40.0], [15.0, 20.0])
+    high = tables.critical_table([25.0, 40.0], [15.0, 20.0], criterion="existence")
+    for i, j in ((0, 0), (1, 1)):
+        phi, phi_w = (25.0, 40.0)[i], (15.0, 20.0)[j]
+        assert low.values[i][j] == pytest.approx(mass_flow_criteria(phi, phi_w).spread[0], abs=0.011)
+        assert low.values[i][j] <= high.values[i][j]
+    assert high.values[0][0] - low.values[0][0] > 6.0 and high.values[1][1] - low.values[1][1] < 0.5
+    assert low.parameters["criterion"] == "lowest" and "every mass-flow criterion" in low.value_label
+    with pytest.raises(InvalidInput, match="criterion"):
+        tables.critical_table([30.0], [10.0], criterion="jenike")
+
+
+def test_a_wedge_flow_factor_table_is_blank_beyond_jenikes_plane_flow_line():
+    """φ = 25°, φ_w = 15°: Jenike's plane-flow line lies at 43.0° ± 0.3°; beyond it `hopper outlet` refuses the flow
+    factor of mass flow (funnel flow), and so does the table, with that reason; inside it the field's ff."""
+    from hopper.outlet.arching import flow_factor
+
+    t = tables.flow_factor_table([30.0, 50.0], [15.0], 25.0, "wedge")
+    assert t.values[0][0] == pytest.approx(flow_factor(25.0, 15.0, 30.0, "wedge").flow_factor)
+    assert t.values[1][0] is None and "beyond Jenike's plane-flow mass-flow limit" in t.reasons[1][0]
+
+
+def test_the_hourglass_discharge_table_carries_its_limit_caveat():
+    """φ = 12° sits 0.5° above the cone hour-glass's limit K = 3/2 (φ = 11.5°): the table says what `discharge`
+    says; at φ = 30° nothing."""
+    near = tables.discharge_table([20.0], [5.0], 12.0, "hourglass")
+    assert "near the theory's limit φ = 11.5°" in near.value_label
+    assert "theory's limit" not in tables.discharge_table([20.0], [5.0], 30.0, "hourglass").value_label
 
 
 def test_wall_stress_table_shear_is_tan_phi_w_times_normal():

@@ -233,7 +233,7 @@ def outlet_design_checked(phi: float, wall: WallFriction, half_angle: float, geo
         return None if isinstance(found, NoRadialField) else found.flow_factor
 
     first = wall.points[0][0] if wall.points else 0.0
-    plane = _plane_flow_limit(phi, wall.at(first), half_angle) if geometry == "wedge" else ()
+    plane = plane_flow_check(phi, wall.at(first), half_angle) if geometry == "wedge" else ()
     if isinstance(factor(wall.at(first)), NoRadialField):
         raise NoRadialField(f"{factor(wall.at(first))}: the flow factor of mass flow is not defined there, the hopper "
                             "discharges in funnel flow (size its outlet against ratholes: flow pattern funnel)")
@@ -248,7 +248,7 @@ def outlet_design_checked(phi: float, wall: WallFriction, half_angle: float, geo
                             rathole_diameter_reason="mass flow: the whole contents move, no rathole forms",
                             caveats=(*factor(wall.at(first)).caveats, *plane))
     if geometry == "wedge" and wall.points:  # the line again at the φ_w the critical stress sees
-        plane = _plane_flow_limit(phi, wall.at(cp.consolidation_stress), half_angle)
+        plane = plane_flow_check(phi, wall.at(cp.consolidation_stress), half_angle)
     caveats = [*factor(wall.at(cp.consolidation_stress)).caveats, *cp.caveats, *plane]  # those of the answer only
     if wall.points and wall.held(cp.consolidation_stress):
         caveats.append("φ_w is held at the nearest measured point at the critical stress")
@@ -259,7 +259,7 @@ def outlet_design_checked(phi: float, wall: WallFriction, half_angle: float, geo
                         caveats=tuple(caveats))
 
 
-def _plane_flow_limit(phi: float, phi_w: float, half_angle: float) -> tuple[str, ...]:
+def plane_flow_check(phi: float, phi_w: float, half_angle: float) -> tuple[str, ...]:
     """A wedge's mass-flow check, which its radial field does not give (docs/reference.md §3.3): NoRadialField beyond
     Jenike's plane-flow boundary line (hopper.stress.jenike_chart) by more than its error (the hopper discharges in
     funnel flow), a caveat within that error or where the chart does not cover the material, none inside."""

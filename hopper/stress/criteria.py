@@ -81,6 +81,28 @@ class MassFlowCriteria:
                 "fewer than two criteria give a mass-flow limit here"}
 
 
+def lowest_limit(phi: float, phi_w: float) -> float:
+    """The lower end of a cone's mass-flow criteria (deg in, deg out): MassFlowCriteria.spread[0] of
+    `mass_flow_criteria` without a DEM transition (the one criterion's limit where only one answers), below which
+    every criterion gives mass flow. The velocity criterion is searched only below the others' lowest, which is all
+    that can lower it: four times cheaper at φ ≥ 30°, where its profile stays positive. NoRadialField where no
+    criterion gives a limit."""
+    from hopper.errors import NoRadialField
+    from hopper.stress.jenike_chart import chart_limit
+    from hopper.stress.limits import arnold_mclean_limit, existence_limit, velocity_limit
+
+    existence = _criterion("existence", lambda: existence_limit(phi, phi_w, "cone"), TOP)
+    others = (existence, _criterion("arnold_mclean", lambda: arnold_mclean_limit(phi, phi_w)),
+              _criterion("chart", lambda: chart_limit(phi, phi_w, "cone").critical_half_angle))
+    values = [c.value if c.value is not None else c.at_least for c in others]
+    values = [v for v in values if v is not None]
+    if not values:
+        raise NoRadialField("no mass-flow criterion gives a limit: " + "; ".join(c.reason for c in others if c.reason))
+    lowest = min(values)
+    velocity = _criterion("velocity", lambda: velocity_limit(phi, phi_w, "cone", up_to=lowest))
+    return min(lowest, velocity.value) if velocity.value is not None else lowest
+
+
 def _criterion(name: str, compute, at_least: float | None = None) -> Criterion:
     """The criterion's limit, or None with the reason; a None answer (no limit below `at_least`) keeps `at_least`."""
     try:

@@ -291,9 +291,11 @@ def _bracket_limit(exists, phi: float, phi_w: float, geometry: str) -> tuple[flo
 VELOCITY_HOLE_SEARCH = math.degrees(_SCAN_STEP)
 
 
-def velocity_limit(phi: float, phi_w: float, geometry: str = "cone", tol: float = 0.005) -> float | None:
+def velocity_limit(phi: float, phi_w: float, geometry: str = "cone", tol: float = 0.005,
+                   up_to: float | None = None) -> float | None:
     """The smallest half-angle (deg, to ±tol) at which the radial field's velocity profile f(θ) vanishes inside the
-    hopper (ψ reaches 135°, docs/reference.md §2.5), or None if it does not below the existence limit.
+    hopper (ψ reaches 135°, docs/reference.md §2.5), or None if it does not below the existence limit (or below
+    `up_to`, deg, where only a limit below that angle matters: the search then starts there).
 
     A diagnostic candidate for a flow-pattern boundary, not Jenike's criterion (docs/reference.md §3.3). Found by
     bisection on ψ_max ≥ 135° between a narrow hopper, where ψ stays below its wall value ψ_w, and 0.01° below the
@@ -316,6 +318,8 @@ def velocity_limit(phi: float, phi_w: float, geometry: str = "cone", tol: float 
                               f"= {psi_wall:.2f}° ≥ {VELOCITY_POLE_DEG:g}° (φ = {phi:g}°, φ_w = {phi_w:g}°)")
     top = existence_limit(phi, phi_w, geometry)
     hi = (top if top is not None else 89.9) - 0.01
+    if up_to is not None:
+        hi = min(hi, max(float(up_to), 1.0))
     step = 0.5 * tol
     probes = 1 + math.floor(VELOCITY_HOLE_SEARCH / step + 1e-9)
 

@@ -27,7 +27,12 @@ def test_critical_markdown():
 
 
 @pytest.mark.parametrize("args", [["nonsense"], ["discharge", "--phi", "20:30:5"], ["critical", "--phi-w", "1:2"],
-                                  ["discharge", "--format", "xml"]])
+                                  ["discharge", "--format", "xml"],
+                                  # an option the table does not read is refused, not ignored
+                                  ["critical", "--model", "johanson"], ["critical", "--half-angle", "10"],
+                                  ["discharge", "--quantity", "shear"], ["wall-stress", "--model", "johanson"],
+                                  ["flow-factor", "--criterion", "existence"],
+                                  ["critical", "--geometry", "wedge", "--criterion", "lowest"]])
 def test_bad_input_exits_2_with_one_line(args, user_error):
     user_error(run(*args))
 

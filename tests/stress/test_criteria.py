@@ -2,7 +2,8 @@
 the spread means for a verdict (docs/reference.md §3.6)."""
 import pytest
 
-from hopper.stress.criteria import mass_flow_criteria
+from hopper.errors import NoRadialField
+from hopper.stress.criteria import lowest_limit, mass_flow_criteria
 
 
 @pytest.mark.parametrize("phi, phi_w", [(30.0, 10.0), (40.0, 20.0), (50.0, 30.0)])
@@ -57,3 +58,22 @@ def test_where_fields_come_and_go_below_the_existence_limit_the_velocity_criteri
     assert c.values["velocity"] == velocity_limit(24.0, 7.2)
     assert c.values["arnold_mclean"] <= c.values["velocity"] <= c.values["existence"]
     assert c.inside_spread(c.values["velocity"])
+
+
+@pytest.mark.parametrize("phi, phi_w", [(25.0, 15.0), (25.0, 5.0), (22.0, 10.0), (20.0, 5.0), (30.0, 10.0),
+                                        (40.0, 20.0), (50.0, 30.0), (60.0, 40.0)])
+def test_the_lowest_limit_is_the_lower_end_of_the_spread(phi, phi_w):
+    """lowest_limit searches the velocity criterion only below the other criteria's lowest; it must give the spread's
+    lower end that mass_flow_criteria finds with every criterion searched in full (to the velocity search's 0.005°),
+    never above the existence limit."""
+    c = mass_flow_criteria(phi, phi_w)
+    assert lowest_limit(phi, phi_w) == pytest.approx(c.spread[0], abs=0.011)
+    existence = c.criteria[0].value if c.criteria[0].value is not None else c.criteria[0].at_least
+    assert lowest_limit(phi, phi_w) <= existence
+
+
+def test_no_criterion_no_lowest_limit():
+    """φ = 60°, φ_w = 50°: no radial field at any half-angle, Arnold–McLean negative, off Jenike's chart."""
+    assert mass_flow_criteria(60.0, 50.0).spread is None
+    with pytest.raises(NoRadialField, match="no mass-flow criterion gives a limit"):
+        lowest_limit(60.0, 50.0)
