@@ -527,6 +527,7 @@ def summary_lines(design: Design) -> list[tuple[str, str]]:
         contact = (f.wall_contact_reason if f.wall_contact_height_m is None
                    else f"the flowing zone reaches the wall at {f.wall_contact_height_m:.3g} m")
         out.append(("funnel-flow field", f"{contact} [{steps['funnel_flow'].model}]"))
+        out += [("funnel-flow field", f"caveat: {c}") for c in f.caveats]
     if "regime" in steps:
         out += _regime_lines(steps["regime"])
     if "dem" in steps:

@@ -210,7 +210,7 @@ class FunnelFlow(StepResult):
         f = self.flow
         return {**self._head(), "wall_contact_height": f.wall_contact_height_m,
                 "wall_contact_reason": f.wall_contact_reason,
-                "reference_error_top": f.diagnostics.reference_error_top, "reason": None}
+                "reference_error_top": f.diagnostics.reference_error_top, "caveats": list(f.caveats), "reason": None}
 
 
 @dataclass(frozen=True)

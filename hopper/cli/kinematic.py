@@ -67,9 +67,10 @@ def kinematic_chart(output: str, as_json: bool, flow_rate: float | None, **optio
     info = save_figure(kinematic_figure(flow), output)
     contact = (f"; {flow.wall_contact_reason}" if flow.wall_contact_height_m is None
                else f"; flowing zone meets the wall at z = {flow.wall_contact_height_m:.4g} m")
-    emit({**info, "wall_contact_height": flow.wall_contact_height_m, "wall_contact_reason": flow.wall_contact_reason},
-         as_json,
-         f"{wrote(info)}: {flow.geometry}, {flow.cells} cells x {flow.steps} steps{contact}")
+    emit({**info, "model": flow.model, "wall_contact_height": flow.wall_contact_height_m,
+          "wall_contact_reason": flow.wall_contact_reason, "caveats": list(flow.caveats)}, as_json,
+         "\n".join([f"{wrote(info)}: {flow.geometry}, {flow.cells} cells x {flow.steps} steps{contact}",
+                    *(f"caveat: {c}" for c in flow.caveats)]))
 
 
 @bench.command("kinematic")

@@ -70,12 +70,18 @@ SERIES_CHUNK = 2048
 """Modes summed at a time, which bounds the memory of the series to cells × 2048 numbers."""
 
 REFERENCE_FLOOR = 0.1
+"""`reference_error_field` is taken over z ≥ 0.1 H: just above an orifice (a discontinuous start) every marching
+scheme has an O(1) local error (it smooths the profile's corners), which is not a measure of the solution above."""
+
+GRID_TOLERANCE = 0.05
+"""The largest `reference_error_field` (of max v) a result carries without a caveat that the grid does not resolve
+it (a choice): the default 200 × 200 grid gives 5e-4 to 1.2e-3 on the command's defaults, 50 × 50 about 0.017, and
+the error grows past 0.05 only on grids that leave the outlet or the flowing zone a few cells."""
+
 MIN_CONTACT_STEPS = 10
 """The wall-contact height is interpolated between grid heights; one found within the first MIN_CONTACT_STEPS
 z-steps above the outlet is not resolved by the grid and is not given (a convention: the interpolation across
 coarser steps moved a 0.195 m contact to 0.043 m, a factor 4.5, with --height 100)."""
-"""`reference_error_field` is taken over z ≥ 0.1 H: just above an orifice (a discontinuous start) every marching
-scheme has an O(1) local error (it smooths the profile's corners), which is not a measure of the solution above."""
 
 
 def _choice(name: str, value: str, allowed: tuple[str, ...]) -> str:
@@ -340,6 +346,21 @@ class KinematicFlow:
     wall_contact_reason: str | None = None
 
     @property
+    def caveats(self) -> tuple[str, ...]:
+        """Why the field may not be the model's solution: a grid whose field differs from the exact series by more
+        than GRID_TOLERANCE of max v (the march did not converge on this grid), or the series not computed."""
+        d = self.diagnostics
+        if d.reference_error_field is None:
+            return ("the field was not checked against the exact series (it would be too long here): its grid error "
+                    "is not known",)
+        if d.reference_error_field > GRID_TOLERANCE:
+            return (f"the grid does not resolve this case: the field differs from the exact series by "
+                    f"{100 * d.reference_error_field:.3g} % of max v (more than {100 * GRID_TOLERANCE:g} %), "
+                    f"with {d.outlet_cells:.3g} cells across the outlet; the velocities and the wall-contact height "
+                    "are off by as much: use more --cells and --steps",)
+        return ()
+
+    @property
     def flow_rate_unit(self) -> str:
         """m²/s (per unit depth) for the wedge, m³/s for the cone."""
         return "m²/s" if self.geometry == "wedge" else "m³/s"
@@ -367,7 +388,7 @@ class KinematicFlow:
             "solver": self.solver, "cells": self.cells, "steps": self.steps,
             "stagnant_fraction": self.stagnant_fraction, "virtual_origin": self.virtual_origin_m,
             "plug_velocity": self.plug_velocity_m_s, "wall_contact_height": self.wall_contact_height_m,
-            "wall_contact_reason": self.wall_contact_reason,
+            "wall_contact_reason": self.wall_contact_reason, "caveats": list(self.caveats),
             "diagnostics": {"flux_drift": d.flux_drift, "min_velocity_ratio": d.min_velocity_ratio,
                             "symmetry_error": d.symmetry_error, "reference_error_top": d.reference_error_top,
                             "reference_error_field": d.reference_error_field, "reference_terms": d.reference_terms,
@@ -613,5 +634,6 @@ def format_kinematic(flow: KinematicFlow, rows: int, normalised: bool) -> str:
         f"series {error}",
         f"time: solve {d.solve_seconds * 1e3:.1f} ms, reference {d.reference_seconds * 1e3:.1f} ms; "
         "--json gives the fields",
+        *(f"caveat: {c}" for c in flow.caveats),
     ]
     return "\n".join(lines)

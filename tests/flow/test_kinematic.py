@@ -252,3 +252,18 @@ def test_a_wall_contact_the_grid_cannot_place_is_not_given():
         assert coarse.to_dict()["wall_contact_reason"] == coarse.wall_contact_reason
     high = solve_kinematic("cone", 0.3, 0.05, 0.05, 0.005, steps=400)  # stops below the contact
     assert high.wall_contact_height_m is None and "does not reach the wall" in high.wall_contact_reason
+
+
+def test_a_grid_that_does_not_resolve_the_case_says_so():
+    """One z-step (77 % off the exact series) or 4 cells (1.3 across the outlet, 20 % off) is beyond GRID_TOLERANCE:
+    the result carries the caveat, in the text and the JSON; the default grid (error about 1e-3) carries none."""
+    from hopper.flow.kinematic import GRID_TOLERANCE, format_kinematic
+
+    for coarse in (solve_kinematic("cone", 0.3, 0.05, 0.6, 0.005, steps=1),
+                   solve_kinematic("cone", 0.3, 0.05, 0.6, 0.005, cells=4, steps=2000)):
+        assert coarse.diagnostics.reference_error_field > GRID_TOLERANCE
+        assert coarse.caveats and "does not resolve" in coarse.caveats[0]
+        assert coarse.to_dict(levels=2)["caveats"] == list(coarse.caveats)
+        assert f"caveat: {coarse.caveats[0]}" in format_kinematic(coarse, 3, True)
+    fine = solve_kinematic("cone", 0.3, 0.05, 0.6, 0.005)
+    assert fine.diagnostics.reference_error_field < GRID_TOLERANCE / 10 and fine.caveats == ()
