@@ -14,25 +14,25 @@ from hopper.errors import InvalidInput
 
 @main.command("crosscheck")
 @click.argument("scene_file", type=click.Path(dir_okay=False))
-@click.option("--half-angles", "half_angles", required=True, metavar="START:STOP:STEP",
+@click.option("--half-angles", "half_angles", required=True, metavar="A1,A2,...",
               help="hopper half-angles to sweep: numbers or start:stop:step ranges (stop included), comma-separated "
                    "[deg]")
 @click.option("--outlets", default=None, metavar="R1,R2,...",
-              help="sweep the outlet size instead, at each half-angle: outlet diameters (slot widths) in particle "
+              help="also sweep the outlet size, at each half-angle: outlet diameters (slot widths) in particle "
                    "diameters, at least 3, e.g. 6,8,12,16,24; converging and fill heights kept in outlet diameters, "
                    "and Beverloo's C and k fitted per half-angle [-]")
 @click.option("--max-overlap", "max_overlap", type=float, default=None, metavar="FRACTION",
               help="with --outlets: where an outlet's deeper fill would press the contacts together by this fraction "
                    "of the smallest diameter or more, stiffen its contacts just enough (default: the most a DEM scene "
-                   "accepts) [-]")
+                   "accepts, 0.01: hopper.dem.scene.MAX_STATIC_OVERLAP) [-]")
 @click.option("--max-particle-steps", "max_particle_steps", type=float, default=None, metavar="N",
               help="with --outlets: an outlet whose run may take more than the DEM's work limit (count × its step "
                    "limits; the runs stop once their window has passed, much sooner) may take up to N [-]")
 @click.option("--jobs", type=int, default=None,
               help="DEM runs in parallel processes (default: the number of cores) [-]")
 @click.option("--quick", is_flag=True,
-              help="a first look: 1500 spheres or 400 discs at the scene's half-angle, the quick calibration protocol "
-                   "and one fill seed")
+              help="a first look: the scene scaled to 1500 spheres or 400 discs at its own half-angle (the others "
+                   "keep its fill height), the quick calibration protocol and one fill seed")
 @click.option("--seeds", type=click.IntRange(min=1), default=None,
               help="fill seeds per half-angle, from the scene's seed on (default 3, 1 with --quick) [-]")
 @click.option("--scheduler", default=None, metavar="ADDRESS",
@@ -58,8 +58,9 @@ def crosscheck(scene_file: str, half_angles: str, outlets: str | None, max_overl
     """Theory meets DEM: calibrate the material of SCENE_FILE (φ, φ_w), run the DEM at each half-angle (the same
     outlet and fill height) and compare the flow pattern and the discharge with the radial stress field.
 
-    DEM points are DEM results, not measurements. Exit status: 0 done; 2 bad input; 130 interrupted (rerun the same
-    command to resume: finished points are kept, running ones resume from their checkpoints)."""
+    DEM points are DEM results, not measurements. Exit status: 0 done (a point that measured no rate is reported and
+    left out of the means and fits); 2 bad input; 130 interrupted (rerun the same command to resume: finished points
+    are kept, running ones resume from their checkpoints)."""
     from hopper.charts.crosscheck import save_outlet_charts, save_sweep_charts
     from hopper.cli import progress
     from hopper.cli.calibrate import calibrate_with_progress

@@ -217,8 +217,10 @@ def bench_dem(as_json: bool, particles: int, settle_steps: int, discharge_steps:
         raise InvalidInput(f"{' and '.join(modes)}: one of them at a time")
     if scene_file is not None and seeds is None:
         raise InvalidInput("--scene goes with --seeds (a scene's rates on both engines over fill seeds)")
-    if (classic_walls and (seeds is None or scene_file is not None)) or (ranks > 1 and scene_file is None):
-        raise InvalidInput("--classic-walls goes with --seeds on the yardstick, --np with --scene")
+    if classic_walls and (seeds is None or scene_file is not None):
+        raise InvalidInput("--classic-walls goes with --seeds on the yardstick (no --scene)")
+    if ranks > 1 and scene_file is None:
+        raise InvalidInput("--np goes with --scene (a scene's rates on both engines, LAMMPS on N MPI ranks)")
     if lammps_conventions and scene_file is None:
         raise InvalidInput("--lammps-conventions goes with --scene")
     plane, units = False, None

@@ -19,7 +19,7 @@ _options = opt.options(
                  help="kinematic constant B, required: B ≈ 2-3 particle diameters is only recalled "
                       "(docs/reference.md §7 [R]) and Choi et al. (2005) find it varies with height [m]"),
     click.option("--flow-rate", type=float, default=None,
-                 help="Q, per metre of depth for a wedge [default: report v/Q] [m³/s]"),
+                 help="Q, per metre of depth for a wedge (m²/s there) [default: report v/Q] [m³/s]"),
     click.option("--outlet-condition", "source", type=click.Choice(KINEMATIC_SOURCES), default="orifice",
                  show_default=True,
                  help="uniform velocity over the outlet, or a point sink below it with the outlet's spread"),

@@ -93,3 +93,12 @@ def test_every_quick_command_is_checked():
     checked in tests/crosscheck/test_sweep.py)."""
     slow = {p for p, _ in COMMANDS if p[0] in ("bench", "dem", "crosscheck")}
     assert {p for p, _ in COMMANDS} - slow == set(QUICK)
+
+
+def test_the_crosscheck_help_quotes_the_overlap_limit_it_defaults_to():
+    """--max-overlap's help names its default, hopper.dem.scene.MAX_STATIC_OVERLAP, as a number (the CLI module does
+    not import the DEM to print its help)."""
+    from hopper.dem.scene import MAX_STATIC_OVERLAP
+
+    text = CliRunner().invoke(main, ["crosscheck", "--help"]).output
+    assert f"accepts, {MAX_STATIC_OVERLAP:g}:" in " ".join(text.split())
