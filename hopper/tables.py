@@ -33,6 +33,7 @@ work): tables over half-angles 2:58:4 × φ_w 0:40:4 (critical: φ 20:60:4 × φ
 and wedge, every discharge model. A design chart's cells are flow factors (hopper.outlet.arching.flow_factor_grid)."""
 WALL_QUANTITIES = {"normal": "wall_normal", "shear": "wall_shear"}
 _CORNER_SEPARATOR = "\\"
+_COMMENT = "# "
 
 
 def parse_range(name: str, text: str) -> list[float]:
@@ -150,8 +151,15 @@ class Table:
             raise InvalidInput(f"not a hopper table JSON: {exc}") from None
 
     def to_csv(self) -> str:
-        """Grid CSV: the corner cell is 'row_label\\column_label'; empty cells are None."""
+        """Grid CSV: comment lines first ('# title: …', '# value_label: …', '# parameters: {JSON}', '# version: …':
+        what the table is and which inputs made it), then the grid, whose corner cell is 'row_label\\column_label';
+        empty cells are None."""
+        from hopper import __version__
+
         out = io.StringIO()
+        for key, text in (("title", self.title), ("value_label", self.value_label),
+                          ("parameters", json.dumps(self.parameters, ensure_ascii=False)), ("version", __version__)):
+            out.write(f"{_COMMENT}{key}: {' '.join(str(text).split())}\n")
         writer = csv.writer(out, lineterminator="\n")
         writer.writerow([f"{self.row_label}{_CORNER_SEPARATOR}{self.column_label}", *map(repr, self.columns)])
         for row, cells in zip(self.rows, self.values):
@@ -160,8 +168,17 @@ class Table:
 
     @classmethod
     def from_csv(cls, text: str, title: str = "", value_label: str = "") -> "Table":
-        """Inverse of to_csv (title, value label and parameters are not stored in CSV). `text` is the CSV itself;
-        `Table.read(path)` reads a file. Raises InvalidInput for text that is not a table in this layout."""
+        """Inverse of to_csv (title, value label and parameters from its comment lines, else the arguments; the
+        reasons of empty cells are JSON only). `text` is the CSV itself; `Table.read(path)` reads a file. Raises
+        InvalidInput for text that is not a table in this layout."""
+        notes = dict(line[len(_COMMENT):].partition(": ")[::2] for line in text.splitlines()
+                     if line.startswith(_COMMENT))
+        try:
+            parameters = json.loads(notes["parameters"]) if "parameters" in notes else {}
+        except ValueError as exc:
+            raise InvalidInput(f"table CSV: its parameters line is not JSON: {exc}") from None
+        title, value_label = notes.get("title", title), notes.get("value_label", value_label)
+        text = "\n".join(line for line in text.splitlines() if not line.startswith(_COMMENT))
         lines = [line for line in csv.reader(io.StringIO(text)) if line]
         if len(lines) < 2 or len(lines[0]) < 2 or _CORNER_SEPARATOR not in lines[0][0]:
             raise InvalidInput("not a hopper table CSV: expected a corner cell 'row_label\\column_label', a header "
@@ -177,7 +194,8 @@ class Table:
             values = tuple(tuple(None if c == "" else float(c) for c in line[1:]) for line in lines[1:])
         except ValueError as exc:
             raise InvalidInput(f"table CSV: {exc}") from None
-        return cls(title, row_label, column_label, rows, columns, values, value_label)
+        return cls(title, row_label, column_label, rows, columns, values, value_label,
+                   parameters if isinstance(parameters, dict) else {})
 
     @classmethod
     def read(cls, path: str) -> "Table":

@@ -119,9 +119,12 @@ def _sample():
 def test_round_trips():
     t = _sample()
     assert tables.Table.from_json(t.to_json()) == t
-    back = tables.Table.from_csv(t.to_csv(), title="t", value_label="v")
+    back = tables.Table.from_csv(t.to_csv())  # what made it travels in the CSV's comment lines
     assert (back.rows, back.columns, back.values, back.row_label, back.column_label) == \
         (t.rows, t.columns, t.values, t.row_label, t.column_label)
+    assert (back.title, back.value_label, back.parameters) == (t.title, t.value_label, t.parameters)
+    bare = "\n".join(line for line in t.to_csv().splitlines() if not line.startswith("#"))
+    assert tables.Table.from_csv(bare, title="t").values == t.values  # a grid alone still reads
 
 
 @settings(max_examples=25, deadline=None)

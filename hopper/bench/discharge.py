@@ -11,7 +11,8 @@ from hopper import tables
 from hopper.bench import machine, measured_on
 from hopper.flow import discharge as flow
 from hopper.flow import measured
-from hopper.flow.correlations import NotApplicable
+from hopper.flow import size
+from hopper.flow.correlations import BEVERLOO_K_SPHERES, NotApplicable
 
 
 @dataclass(frozen=True)
@@ -42,11 +43,18 @@ class DischargeBench:
     table_time: float
     machine: dict
 
+    @property
+    def size_term(self) -> str:
+        """Whether the models took the size term D − k d, with which k (hopper.flow.size)."""
+        return size.describe(self.particle_diameter_m, BEVERLOO_K_SPHERES, self.geometry)
+
     def to_dict(self) -> dict:
         """JSON-ready dict under the JSON vocabulary (hopper.units)."""
         return {"geometry": self.geometry, "phi": self.phi_deg, "phi_w": self.phi_w_deg,
                 "half_angles": list(self.half_angles_deg), "outlet": self.outlet_m,
-                "particle_diameter": self.particle_diameter_m, "models": [asdict(m) for m in self.models],
+                "particle_diameter": self.particle_diameter_m,
+                "annulus_k": BEVERLOO_K_SPHERES if self.particle_diameter_m is not None else None,
+                "size_term": self.size_term, "models": [asdict(m) for m in self.models],
                 "table_cells": self.table_cells, "table_cells_with_values": self.table_cells_with_values,
                 "table_time": self.table_time, **self.machine}
 
@@ -120,8 +128,10 @@ def format_bench(result: DischargeBench) -> str:
     angles = result.half_angles_deg
     head = " ".join(f"{'θ_w=' + format(t, 'g') + '°':>16}" for t in angles)
     lines = [
-        f"{result.geometry}, φ = {result.phi_deg:g}°, φ_w = {result.phi_w_deg:g}°; "
-        f"{'V/√(g D)' if result.geometry == 'cone' else 'V/√(g B)'} and (difference from mcjs)",
+        f"{result.geometry}, φ = {result.phi_deg:g}°, φ_w = {result.phi_w_deg:g}°, outlet "
+        + ("not given" if result.outlet_m is None else f"{result.outlet_m:g} m")
+        + f"; {'V/√(g D)' if result.geometry == 'cone' else 'V/√(g B)'} and (difference from mcjs)",
+        f"size term: {result.size_term}",
         f"{'model':<10} {'time/eval':>11} {head}",
     ]
     for b in result.models:
