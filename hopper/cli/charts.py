@@ -22,9 +22,10 @@ def boundary_command(output, geometry, phis, phi_w, as_json):
     from hopper.cli.stress import wrote
     from hopper.tables import parse_range
 
-    info = save_figure(boundary_chart(phis or (30.0, 40.0, 50.0, 60.0), parse_range("phi_w", phi_w), geometry),
-                       output)
-    emit(info, as_json, wrote(info))
+    phis, phi_ws = phis or (30.0, 40.0, 50.0, 60.0), parse_range("phi_w", phi_w)
+    info = save_figure(boundary_chart(phis, phi_ws, geometry), output)
+    emit({**info, "model": "Jenike's mass-flow boundary (hopper.charts.boundary)", "geometry": geometry,
+          "phi": list(phis), "phi_w": list(phi_ws)}, as_json, wrote(info))
 
 
 @chart.command("discharge")
@@ -57,7 +58,10 @@ def discharge_chart_command(output, geometry, phis, phi_w, half_angle, points, o
     result = discharge_chart(phis or (20.0, defaults.PHI), phi_w, geometry, parse_range("half_angle", half_angle),
                              MODELS, outlet, particle_diameter, measured, annulus_k)
     info = save_figure(result.figure, output)
-    info["scores"] = [s.to_dict() for s in result.scores]
+    info.update(model="discharge models (hopper.flow.discharge)", geometry=geometry,
+                phi=list(phis or (20.0, defaults.PHI)), phi_w=phi_w, outlet=outlet, particle_diameter=particle_diameter,
+                annulus_k=annulus_k if particle_diameter is not None else None,
+                scores=[s.to_dict() for s in result.scores])
     lines = [wrote(info)]
     for s in result.scores:
         if s.rms_relative_error is None:
@@ -79,5 +83,10 @@ def velocity_command(output, geometry, phi, phi_w, half_angle, as_json):
     from hopper.charts.velocity import velocity_chart
     from hopper.cli.stress import wrote
 
+    from hopper.cli.stress import limit_line
+    from hopper.stress.radial import solve_radial_field
+
     info = save_figure(velocity_chart(phi, phi_w, half_angle, geometry), output)
-    emit(info, as_json, wrote(info))
+    limit, limit_text = limit_line(solve_radial_field(phi, phi_w, half_angle, geometry))
+    emit({**info, "model": "radial stress field (hopper.stress.radial)", "geometry": geometry, "phi": phi,
+          "phi_w": phi_w, "half_angle": half_angle, **limit}, as_json, f"{wrote(info)}\n{limit_text}")

@@ -6,7 +6,7 @@ from hopper.cli.app import bench, chart, emit, main
 from hopper.files import FIGURE_FORMATS, check_output
 
 
-def _limit_line(field) -> tuple[dict, str]:
+def limit_line(field) -> tuple[dict, str]:
     """The cone's mass-flow limit and this hopper's margin to it (JSON and a text line)."""
     from hopper.errors import HopperError
     from hopper.stress.limits import critical_half_angle
@@ -54,7 +54,7 @@ def stress(geometry: str, phi: float, phi_w: float, half_angle: float, rtol: flo
 
     field = solve_radial_field(phi, phi_w, half_angle, geometry, rtol)
     profile = field.profile(rows)
-    limit, limit_text = _limit_line(field)
+    limit, limit_text = limit_line(field)
     data = {**field.to_dict(), **limit, "profile": profile}
     velocity = (f"f vanishes at θ = {field.velocity_zero_angle:.3f}°: no converging radial flow beyond it"
                 if field.velocity_zero_angle is not None
@@ -188,7 +188,8 @@ def chart_stress(geometry: str, phi: float, phi_w: float, half_angle: float, out
 
     field = solve_radial_field(phi, phi_w, half_angle, geometry)
     info = save_figure(stress_field_figure(field), output)
-    emit({**info, **field.to_dict()}, as_json, wrote(info))
+    limit, limit_text = limit_line(field)
+    emit({**info, **field.to_dict(), **limit}, as_json, f"{wrote(info)}\n{limit_text}")
 
 
 def wrote(info: dict) -> str:
