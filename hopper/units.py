@@ -169,7 +169,7 @@ UNITS.update({
     "mass_flow_rate": "kg/s", "mass_flow_rate_error": "kg/s", "window": "s", "run_end": TEXT,
     "flow_pattern": TEXT, "flow_pattern_metric": DIMENSIONLESS, "flow_pattern_metric_error": DIMENSIONLESS, "flow_pattern_reason": TEXT,
     "flow_pattern_metric_definition": TEXT, "mass_flow_threshold": DIMENSIONLESS, "slab_ratios": DIMENSIONLESS,
-    "beverloo": TEXT, "k": DIMENSIONLESS, "rose_tanaka": TEXT, "bulk_solid_fraction": DIMENSIONLESS,
+    "beverloo": TEXT, "k": DIMENSIONLESS, "rose_tanaka": TEXT, "coefficient": DIMENSIONLESS, "stagnant_angle": "deg", "bulk_solid_fraction": DIMENSIONLESS,
     "settle_kinetic_energy": DIMENSIONLESS, "settle_kinetic_energy_threshold": DIMENSIONLESS, "settled": TEXT,
     "particle_steps_per_second": "1/s", "settle_particle_steps_per_second": "1/s",
     "discharge_particle_steps_per_second": "1/s", "wall_time": "s", "steps": DIMENSIONLESS, "dt": "s",

@@ -51,7 +51,9 @@ def format_markdown(result: dict) -> str:
     cells = {(r["phi"], r["phi_w"]): r for r in result["results"]}
     phis = sorted({r["phi"] for r in result["results"]})
     phi_ws = sorted({r["phi_w"] for r in result["results"]})
-    lines = ["| φ \\ φ_w | " + " | ".join(f"{w:g}°" for w in phi_ws) + " |", "|---|" + "---|" * len(phi_ws)]
+    lines = ["Cone: the radial field's existence limit / Arnold–McLean (their difference), degrees from the vertical; "
+             "—: no limit (no field at any half-angle, or φ_w ≥ φ).", "",
+             "| φ \\ φ_w | " + " | ".join(f"{w:g}°" for w in phi_ws) + " |", "|---|" + "---|" * len(phi_ws)]
     for phi in phis:
         out = []
         for phi_w in phi_ws:

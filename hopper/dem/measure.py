@@ -67,12 +67,16 @@ def beverloo(plane: bool, bulk_density: float, gravity: float, outlet: float, di
     F is the Rose–Tanaka hopper factor for the half-angle (radians; F = 1 for a flat bottom, π/2, the default),
     with the stagnant-zone angle φ_d = 45° of Mathews et al. (2013).
 
-    Returns {"model", "k", "rose_tanaka", "mass_flow_rate", "applies", "reason"}: mass_flow_rate None, applies
-    False and the reason where the outlet is not wider than k d (Beverloo predicts no flow there).
+    Returns {"model", "coefficient", "k", "rose_tanaka", "stagnant_angle", "bulk_density", "mass_flow_rate",
+    "applies", "reason"} (the C, φ_d in degrees and ρ_b it used): mass_flow_rate None, applies False and the reason
+    where the outlet is not wider than k d (Beverloo predicts no flow there).
     """
     m = 0 if plane else 1
-    out = {"model": "beverloo", "k": k, "rose_tanaka": half_angle != math.pi / 2, "mass_flow_rate": None,
-           "applies": False, "reason": None}
+    rose_tanaka = half_angle != math.pi / 2
+    out = {"model": "beverloo", "coefficient": correlations.BEVERLOO_C_SLOT if plane else
+           correlations.BEVERLOO_C_CIRCULAR, "k": k, "rose_tanaka": rose_tanaka,
+           "stagnant_angle": correlations.ROSE_TANAKA_STAGNANT_ANGLE_DEG if rose_tanaka else None,
+           "bulk_density": bulk_density, "mass_flow_rate": None, "applies": False, "reason": None}
     try:
         v = correlations.beverloo(m, half_angle, outlet, diameter, k)
     except correlations.NotApplicable as exc:

@@ -166,8 +166,9 @@ def format_run(r: dict, plane: bool) -> str:
     bev = {(b["k"], b["rose_tanaka"]): b for b in r["beverloo"]}
     lo, hi, rt = bev[(1.5, False)], bev[(1.0, False)], bev[(1.5, True)]
     if lo["applies"] or hi["applies"]:
-        beverloo = (f"{_g(lo['mass_flow_rate'])} - {_g(hi['mass_flow_rate'])} {unit}  (flat bottom; k = 1.5 with "
-                    f"the Rose-Tanaka hopper factor: {_g(rt['mass_flow_rate'])} {unit}; bulk solid fraction "
+        beverloo = (f"{_g(lo['mass_flow_rate'])} - {_g(hi['mass_flow_rate'])} {unit}  (flat bottom, C = "
+                    f"{lo['coefficient']:g}; k = 1.5 with the Rose-Tanaka hopper factor, φ_d = "
+                    f"{rt['stagnant_angle']:g}°: {_g(rt['mass_flow_rate'])} {unit}; bulk solid fraction "
                     f"{_g(r['bulk_solid_fraction'], '.3f')})")
     else:
         beverloo = f"does not apply: {hi['reason']}"
