@@ -40,6 +40,11 @@ def _with_corner(phi: float, phi_ws: np.ndarray, limit: np.ndarray) -> tuple[np.
             np.concatenate([limit[:k], [line.theta[-1], 0.0], limit[k:]]))
 
 
+def _label(name: str, curve: np.ndarray, empty: str) -> str:
+    """A legend entry that says so when its curve has no point to draw."""
+    return name if np.any(np.isfinite(curve)) else f"{name}: {empty}, not drawn"
+
+
 def boundary_chart(phis=(30.0, 40.0, 50.0, 60.0), phi_ws=None, geometry: str = "cone") -> Figure:
     """Half-angle (deg) of the mass-flow boundary against φ_w (deg), a curve per φ (deg): a cone's radial-field limit
     beside Arnold–McLean, a wedge's Jenike plane-flow line (module docstring)."""
@@ -52,12 +57,15 @@ def boundary_chart(phis=(30.0, 40.0, 50.0, 60.0), phi_ws=None, geometry: str = "
         if geometry == "wedge":
             x, limit = _with_corner(phi, phi_ws, _curve(lambda p, w: chart_limit(p, w, "wedge").critical_half_angle,
                                                         phi, phi_ws))
-            ax.plot(x, limit, "-", color=colour, label=f"φ = {phi:g}°, Jenike's plane-flow chart (Schulze)")
+            ax.plot(x, limit, "-", color=colour, label=_label(f"φ = {phi:g}°, Jenike's plane-flow chart (Schulze)",
+                                                              limit, "off the chart here"))
         else:
             limit = _curve(lambda p, w: critical_half_angle(p, w, "cone"), phi, phi_ws)
-            ax.plot(phi_ws, limit, "-", color=colour, label=f"φ = {phi:g}°, radial field (Jenike)")
+            ax.plot(phi_ws, limit, "-", color=colour, label=_label(f"φ = {phi:g}°, radial field (Jenike)", limit,
+                                                                   "no limit in this range"))
             approx = _curve(arnold_mclean_half_angle, phi, phi_ws)
-            ax.plot(phi_ws, approx, "--", color=colour, label=f"φ = {phi:g}°, Arnold–McLean")
+            ax.plot(phi_ws, approx, "--", color=colour, label=_label(f"φ = {phi:g}°, Arnold–McLean", approx,
+                                                                     "no limit in this range"))
         if np.any(np.isfinite(limit)):
             top = max(top, float(np.nanmax(limit)))
     top = top or 60.0
