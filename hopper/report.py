@@ -104,7 +104,8 @@ def _figures(design) -> list[tuple[str, str, object]]:
 
             fig = design_chart(m.phi, "wedge", np.linspace(1.0, 60.0, 30), np.linspace(0.0, min(0.9 * m.phi, 40),
                                                                                          21))
-            caption = "Flow-factor chart of plane flow (no mass-flow boundary from the radial field), this design marked"
+            caption = ("Flow-factor chart of plane flow with Jenike's plane-flow mass-flow line (the radial field "
+                       "gives none), this design marked")
         fig.axes[0].plot([m.wall_angle] if h.geometry == "cone" else [h.half_angle],
                          [h.half_angle] if h.geometry == "cone" else [m.wall_angle], "*", color="k", markersize=14,
                          label="this design")

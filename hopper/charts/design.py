@@ -14,9 +14,37 @@ FF_LEVELS = (1.2, 1.3, 1.4, 1.6, 1.8, 2.0, 2.5, 3.0, 4.0, 6.0, 10.0)
 """Flow-factor contours drawn, those of Jenike's charts (Schulze, Figs. 10.30–10.45)."""
 
 
+def _boundary(phi: float, phi_ws: np.ndarray, limit) -> np.ndarray:
+    """limit(φ, φ_w) (deg) at each φ_w, NaN where there is none (φ_w ≥ φ, no limit, off the chart)."""
+    out = []
+    for phi_w in phi_ws:
+        try:
+            out.append(np.nan if phi_w >= phi else limit(phi, float(phi_w)))
+        except HopperError:
+            out.append(np.nan)
+    return np.array(out, dtype=float)
+
+
+def _pattern_labels(ax, boundary: np.ndarray, phi_ws: np.ndarray, lo: float, hi: float) -> None:
+    """MASS FLOW and FUNNEL FLOW on their sides of the boundary, at the φ_w where it leaves both the most room (a
+    label only where its side is at least a fifth of the chart wide)."""
+    drawn = np.flatnonzero(np.isfinite(boundary))
+    if drawn.size == 0:
+        return
+    k = max(drawn, key=lambda i: min(boundary[i] - lo, hi - boundary[i]))
+    limit, y = float(boundary[k]), float(phi_ws[k])
+    style = dict(fontsize=12, weight="bold", alpha=0.35, ha="center", va="center")
+    if limit - lo > 0.2 * (hi - lo):
+        ax.text((lo + limit) / 2, y, "MASS FLOW", **style)
+    if hi - limit > 0.2 * (hi - lo):
+        ax.text((limit + hi) / 2, y, "FUNNEL FLOW", **style)
+
+
 def design_chart(phi: float, geometry: str, half_angles, phi_ws, design=None) -> Figure:
     """ff contours (solid) over θ_w (x) × φ_w (y), the cone's mass-flow boundary (dashed), and `design` marked."""
     from hopper.outlet.arching import flow_factor_grid
+    from hopper.stress.criteria import lowest_limit
+    from hopper.stress.jenike_chart import chart_limit
     from hopper.stress.limits import critical_half_angle
     from hopper.tables import check_size
 
@@ -27,24 +55,28 @@ def design_chart(phi: float, geometry: str, half_angles, phi_ws, design=None) ->
         raise InvalidInput("a design chart needs at least two half-angles and two wall friction angles (ranges "
                            "start:stop:step)")
     grid = flow_factor_grid(phi, half_angles, phi_ws, geometry)
+    boundary = _boundary(phi, phi_ws, lambda p, w: critical_half_angle(p, w) if geometry == "cone" else
+                         chart_limit(p, w, "wedge").critical_half_angle)
+    if geometry == "wedge":  # beyond Jenike's plane-flow line the flow factor of mass flow does not apply
+        grid = np.where(half_angles[:, None] > np.where(np.isfinite(boundary), boundary, np.inf)[None, :], np.nan,
+                        grid)
     figure, ax = single_axes(7.5, 5.5)
     if np.any(np.isfinite(grid)):
         lines = ax.contour(half_angles, phi_ws, grid.T, levels=[v for v in FF_LEVELS if np.nanmin(grid) < v <
                                                                 np.nanmax(grid)], colors="k", linewidths=1.0)
         ax.clabel(lines, fmt="ff = %g", fontsize="small")
     if geometry == "cone":
-        limits = []
-        for phi_w in phi_ws:
-            try:
-                limits.append(critical_half_angle(phi, float(phi_w)))
-            except HopperError:
-                limits.append(np.nan)
-        ax.plot(limits, phi_ws, "--", color="tab:red", label="mass-flow limit (radial field)")
-        ax.text(0.16, 0.66, "MASS FLOW", transform=ax.transAxes, fontsize=12, weight="bold", alpha=0.35)
-        ax.text(0.68, 0.72, "FUNNEL FLOW", transform=ax.transAxes, fontsize=12, weight="bold", alpha=0.35)
+        ax.plot(boundary, phi_ws, "--", color="tab:red", label="mass-flow limit (radial field)")
+        ax.plot(_boundary(phi, phi_ws, lowest_limit), phi_ws, ":", color="tab:red", lw=2.0,
+                label="every mass-flow criterion gives mass flow left of this (hopper table critical)")
     else:
-        ax.text(0.03, 0.05, "plane flow: the radial field gives no mass-flow boundary (Jenike's plane-flow line: "
-                "hopper chart boundary --geometry wedge)", transform=ax.transAxes, fontsize="small", color="tab:red")
+        ax.plot(boundary, phi_ws, "--", color="tab:red",
+                label="mass-flow limit (Jenike's plane-flow chart; the radial field gives none)")
+    _pattern_labels(ax, boundary, phi_ws, float(half_angles.min()), float(half_angles.max()))
+    if phi_ws.max() >= phi:  # no material has a wall rougher than itself: the band is no design
+        ax.axhspan(phi, float(phi_ws.max()), color="0.85", zorder=0)
+        ax.text(0.5, (phi + float(phi_ws.max())) / 2, "φ_w ≥ φ: the material shears inside itself", ha="center",
+                va="center", transform=ax.get_yaxis_transform(), fontsize="small", color="0.35")
     if design is not None and design.flow_factor is not None:
         ax.plot([design.half_angle], [design.wall_friction.at(design.critical_point.consolidation_stress)
                                       if design.critical_point else design.wall_friction.at(0.0)],
