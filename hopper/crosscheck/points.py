@@ -25,6 +25,7 @@ from typing import TYPE_CHECKING
 from hopper import __version__
 from hopper.crosscheck import index
 from hopper.dem.scene import Scene, scene_from_dict
+from hopper.dem.simulate import unsettled_caveat
 from hopper.errors import InvalidInput
 
 if TYPE_CHECKING:
@@ -169,6 +170,9 @@ def record(scene: Scene, dem: dict, threshold: float, engine: str = HOPPER_ENGIN
     pattern, mfi, mfi_error, pattern_reason = _pattern(dem, threshold)
     if mfi is None:
         reason = (reason + "; " if reason else "") + f"no mass-flow index: {pattern_reason}"
+    if dem.get("settled") is False:  # kept, and said: its rate is of a bed still moving (hopper.dem.simulate)
+        reason = (reason + "; " if reason else "") + unsettled_caveat(dem["settle_kinetic_energy"],
+                                                                      dem["settle_kinetic_energy_threshold"])
     return {"half_angle": scene.half_angle_deg, "particles": scene.count,
             "dimensionless_discharge": value, "dimensionless_discharge_error": error,
             "mass_flow_index": mfi, "index_error": mfi_error, "flow_pattern": pattern,

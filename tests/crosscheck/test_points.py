@@ -45,6 +45,17 @@ def test_a_point_without_a_rate_or_index_says_why():
     assert rec["flow_pattern"] == "undetermined" and "no samples" in rec["reason"]
 
 
+def test_a_point_whose_fill_had_not_settled_is_kept_and_says_so():
+    """A DEM result opened before its fill settled (hopper.dem.simulate) keeps its rate, and the point's reason says
+    so; one that settled, or of an older run that did not record it, says nothing of it."""
+    scene = load_scene(EXAMPLES / "crosscheck-cone.toml")
+    early = points.record(scene, {**_dem(), "settled": False, "settle_kinetic_energy": 0.2,
+                                  "settle_kinetic_energy_threshold": 1e-4}, 0.3)
+    assert early["dimensionless_discharge"] is not None and "had not settled" in early["reason"]
+    for dem in ({**_dem(), "settled": True}, _dem()):
+        assert "settled" not in points.record(scene, dem, 0.3)["reason"]
+
+
 def test_points_csv_round_trip(tmp_path):
     """points.csv reads back through hopper.flow.measured with the same numbers (6 significant figures), names the
     scene, the engine and the version, and leaves out the points without a rate."""
