@@ -271,6 +271,8 @@ def critical_table(phis, phi_ws, geometry: str = "cone", criterion: str = "lowes
     geometry = validation.geometry(geometry)
     if criterion not in CRITERIA:
         raise InvalidInput(f"criterion must be one of {', '.join(CRITERIA)}, got {criterion!r}")
+    if geometry == "wedge" and criterion != "lowest":
+        raise InvalidInput("criterion is for a cone: a wedge's critical half-angle is Jenike's plane-flow line")
     check_size(phis, phi_ws, "critical")
     _check_wall_frictions(phi_ws)
     if geometry == "wedge":
@@ -279,9 +281,9 @@ def critical_table(phis, phi_ws, geometry: str = "cone", criterion: str = "lowes
         source, title = "hopper.stress.jenike_chart.chart_limit", "Critical half-angle, wedge"
     elif criterion == "lowest":
         values, reasons = _grid(phis, phi_ws, _lowest_limit)
-        legend = (f"; every mass-flow criterion gives mass flow below it; {MISSING}: no criterion gives a limit (no "
-                  "radial field at any half-angle), or φ_w ≥ φ")
-        source, title = "hopper.stress.criteria.mass_flow_criteria", "Critical half-angle, cone, lowest of the criteria"
+        legend = (f"; every mass-flow criterion gives mass flow below it; {MISSING}: no limit (mass flow at every "
+                  "half-angle up to 89.9°, or at no half-angle), or φ_w ≥ φ")
+        source, title = "hopper.stress.criteria.lowest_limit", "Critical half-angle, cone, lowest of the criteria"
     else:
         values, reasons = _grid(phis, phi_ws, lambda p, pw: _limit(p, pw))
         legend = (f"; the largest with a radial field, several degrees above Jenike's chart below φ ≈ 28°; {MISSING}: "

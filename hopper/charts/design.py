@@ -25,23 +25,41 @@ def _boundary(phi: float, phi_ws: np.ndarray, limit) -> np.ndarray:
     return np.array(out, dtype=float)
 
 
-def _pattern_labels(ax, boundary: np.ndarray, phi_ws: np.ndarray, lo: float, hi: float) -> None:
-    """MASS FLOW and FUNNEL FLOW on their sides of the boundary, at the φ_w where it leaves both the most room (a
-    label only where its side is at least a fifth of the chart wide)."""
-    drawn = np.flatnonzero(np.isfinite(boundary))
+def _funnel(phi: float, phi_w: float, half_angle: float) -> bool:
+    """True where `hopper outlet` finds a wedge in funnel flow (beyond Jenike's plane-flow line or its corner)."""
+    from hopper.errors import NoRadialField
+    from hopper.outlet.design import plane_flow_check
+
+    if phi_w >= phi:
+        return False
+    try:
+        plane_flow_check(phi, float(phi_w), float(half_angle))
+    except NoRadialField:
+        return True
+    return False
+
+
+def _pattern_labels(ax, mass_edge: np.ndarray, funnel_edge: np.ndarray, phi_ws: np.ndarray, lo: float,
+                    hi: float) -> None:
+    """MASS FLOW left of `mass_edge` and FUNNEL FLOW right of `funnel_edge` (deg at each φ_w), at the φ_w where they
+    leave both the most room (a label only where its side is at least a fifth of the chart wide)."""
+    drawn = np.flatnonzero(np.isfinite(mass_edge) & np.isfinite(funnel_edge))
     if drawn.size == 0:
         return
-    k = max(drawn, key=lambda i: min(boundary[i] - lo, hi - boundary[i]))
-    limit, y = float(boundary[k]), float(phi_ws[k])
+    k = max(drawn, key=lambda i: min(mass_edge[i] - lo, hi - funnel_edge[i]))
+    left, right, y = float(mass_edge[k]), float(funnel_edge[k]), float(phi_ws[k])
     style = dict(fontsize=12, weight="bold", alpha=0.35, ha="center", va="center")
-    if limit - lo > 0.2 * (hi - lo):
-        ax.text((lo + limit) / 2, y, "MASS FLOW", **style)
-    if hi - limit > 0.2 * (hi - lo):
-        ax.text((limit + hi) / 2, y, "FUNNEL FLOW", **style)
+    if left - lo > 0.2 * (hi - lo):
+        ax.text((lo + left) / 2, y, "MASS FLOW", **style)
+    if hi - right > 0.2 * (hi - lo):
+        ax.text((right + hi) / 2, y, "FUNNEL FLOW", **style)
 
 
 def design_chart(phi: float, geometry: str, half_angles, phi_ws, design=None) -> Figure:
-    """ff contours (solid) over θ_w (x) × φ_w (y), the cone's mass-flow boundary (dashed), and `design` marked."""
+    """ff contours (solid) over θ_w (x) × φ_w (y) and `design` marked, with the mass-flow boundaries: a cone's radial
+    field limit (dashed) and its lowest criterion (dotted, hopper.stress.criteria.lowest_limit), a wedge's Jenike
+    plane-flow line (dashed; no ff where `hopper outlet` finds funnel flow, hopper.outlet.design.plane_flow_check);
+    the φ_w ≥ φ band shaded."""
     from hopper.outlet.arching import flow_factor_grid
     from hopper.stress.criteria import lowest_limit
     from hopper.stress.jenike_chart import chart_limit
@@ -58,21 +76,23 @@ def design_chart(phi: float, geometry: str, half_angles, phi_ws, design=None) ->
     boundary = _boundary(phi, phi_ws, lambda p, w: critical_half_angle(p, w) if geometry == "cone" else
                          chart_limit(p, w, "wedge").critical_half_angle)
     if geometry == "wedge":  # beyond Jenike's plane-flow line the flow factor of mass flow does not apply
-        grid = np.where(half_angles[:, None] > np.where(np.isfinite(boundary), boundary, np.inf)[None, :], np.nan,
-                        grid)
+        grid = np.array([[np.nan if _funnel(phi, w, t) else grid[i, j] for j, w in enumerate(phi_ws)]
+                         for i, t in enumerate(half_angles)])
     figure, ax = single_axes(7.5, 5.5)
     if np.any(np.isfinite(grid)):
         lines = ax.contour(half_angles, phi_ws, grid.T, levels=[v for v in FF_LEVELS if np.nanmin(grid) < v <
                                                                 np.nanmax(grid)], colors="k", linewidths=1.0)
         ax.clabel(lines, fmt="ff = %g", fontsize="small")
+    mass_edge = boundary
     if geometry == "cone":
+        mass_edge = _boundary(phi, phi_ws, lowest_limit)
         ax.plot(boundary, phi_ws, "--", color="tab:red", label="mass-flow limit (radial field)")
-        ax.plot(_boundary(phi, phi_ws, lowest_limit), phi_ws, ":", color="tab:red", lw=2.0,
+        ax.plot(mass_edge, phi_ws, ":", color="tab:red", lw=2.0,
                 label="every mass-flow criterion gives mass flow left of this (hopper table critical)")
     else:
         ax.plot(boundary, phi_ws, "--", color="tab:red",
                 label="mass-flow limit (Jenike's plane-flow chart; the radial field gives none)")
-    _pattern_labels(ax, boundary, phi_ws, float(half_angles.min()), float(half_angles.max()))
+    _pattern_labels(ax, mass_edge, boundary, phi_ws, float(half_angles.min()), float(half_angles.max()))
     if phi_ws.max() >= phi:  # no material has a wall rougher than itself: the band is no design
         ax.axhspan(phi, float(phi_ws.max()), color="0.85", zorder=0)
         ax.text(0.5, (phi + float(phi_ws.max())) / 2, "φ_w ≥ φ: the material shears inside itself", ha="center",

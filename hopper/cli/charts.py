@@ -81,12 +81,10 @@ def velocity_command(output, geometry, phi, phi_w, half_angle, as_json):
     check_output(output, FIGURE_FORMATS)
     from hopper.charts.output import save_figure
     from hopper.charts.velocity import velocity_chart
-    from hopper.cli.stress import wrote
-
-    from hopper.cli.stress import limit_line
-    from hopper.stress.radial import solve_radial_field
+    from hopper.cli.stress import limit_line, wrote
+    from hopper.flow.discharge import radial_field  # cached: the chart solved the same field
 
     info = save_figure(velocity_chart(phi, phi_w, half_angle, geometry), output)
-    limit, limit_text = limit_line(solve_radial_field(phi, phi_w, half_angle, geometry))
+    limit, limit_text = limit_line(radial_field(phi, phi_w, half_angle, geometry))
     emit({**info, "model": "radial stress field (hopper.stress.radial)", "geometry": geometry, "phi": phi,
           "phi_w": phi_w, "half_angle": half_angle, **limit}, as_json, f"{wrote(info)}\n{limit_text}")

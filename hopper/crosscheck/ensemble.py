@@ -73,6 +73,9 @@ def point(members: list[dict], threshold: float) -> dict:
     nu = [m["bulk_solid_fraction"] for m in rated if m["bulk_solid_fraction"]]
     left_out = [m for m in members if m not in patterned]
     reasons = "; ".join(f"seed {m['seed']}: {m.get('flow_pattern_reason') or m['reason']}" for m in left_out)
+    unsettled = [m["seed"] for m in members if m not in left_out and m.get("settled") is False]
+    moving = (f"seed{'s' * (len(unsettled) > 1)} {', '.join(map(str, unsettled))} kept, though the fill had not "
+              "settled when the outlet opened (the rate of a bed still moving)") if unsettled else ""
     failed = all(m["flow_pattern"] == index.UNDETERMINED for m in members)  # every run failed: undetermined
     pattern = index.flow_pattern(idx["mean"], threshold) if patterned or failed else None
     first = members[0]
@@ -88,7 +91,8 @@ def point(members: list[dict], threshold: float) -> dict:
             "mass_flow_rate": mass["mean"], "mass_flow_rate_error": mass["error"],
             "bulk_solid_fraction": math.fsum(nu) / len(nu) if nu else None,
             "status": "measured" if patterned else first["status"],
-            "reason": (f"{len(left_out)} of {len(members)} seeds left out ({reasons})" if left_out else ""),
+            "reason": "; ".join(r for r in (f"{len(left_out)} of {len(members)} seeds left out ({reasons})"
+                                            if left_out else "", moving) if r),
             "wall_time": math.fsum(m["wall_time"] for m in members), "steps": sum(m["steps"] for m in members),
             "run_end": first["run_end"], "source": first["source"],
             "velocity_profile": _mean_profile([m["velocity_profile"] for m in patterned

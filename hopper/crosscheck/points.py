@@ -179,7 +179,7 @@ def record(scene: Scene, dem: dict, threshold: float, engine: str = HOPPER_ENGIN
             "flow_pattern_reason": pattern_reason,
             "mass_flow_rate": rate, "mass_flow_rate_error": rate_error, "bulk_solid_fraction": nu,
             "status": dem["status"], "reason": reason, "wall_time": dem["wall_time"], "steps": dem["steps"],
-            "run_end": dem["run_end"], "source": source(scene.name, engine)}
+            "run_end": dem["run_end"], "source": source(scene.name, engine), "settled": dem.get("settled")}
 
 
 #: a record's numbers that may be missing (None), those that may not, and its texts (record, failed_record)

@@ -164,12 +164,12 @@ def format_run(r: dict, plane: bool) -> str:
     else:
         rate = f"not measured ({r['status']}): {r['reason']}"
     bev = {(b["k"], b["rose_tanaka"]): b for b in r["beverloo"]}
-    lo, hi, rt = bev[(1.5, False)], bev[(1.0, False)], bev[(1.5, True)]
+    lo, hi, rt = bev[(1.5, False)], bev[(1.0, False)], bev.get((1.5, True))  # a flat bottom has no hopper factor
     if lo["applies"] or hi["applies"]:
+        hopper = ("" if rt is None else f"; k = 1.5 with the Rose-Tanaka hopper factor, φ_d = "
+                  f"{rt['stagnant_angle']:g}°: {_g(rt['mass_flow_rate'])} {unit}")
         beverloo = (f"{_g(lo['mass_flow_rate'])} - {_g(hi['mass_flow_rate'])} {unit}  (flat bottom, C = "
-                    f"{lo['coefficient']:g}; k = 1.5 with the Rose-Tanaka hopper factor, φ_d = "
-                    f"{rt['stagnant_angle']:g}°: {_g(rt['mass_flow_rate'])} {unit}; bulk solid fraction "
-                    f"{_g(r['bulk_solid_fraction'], '.3f')})")
+                    f"{lo['coefficient']:g}{hopper}; bulk solid fraction {_g(r['bulk_solid_fraction'], '.3f')})")
     else:
         beverloo = f"does not apply: {hi['reason']}"
     metric = r["flow_pattern_metric"]

@@ -351,8 +351,8 @@ class KinematicFlow:
         than GRID_TOLERANCE of max v (the march did not converge on this grid), or the series not computed."""
         d = self.diagnostics
         if d.reference_error_field is None:
-            return ("the field was not checked against the exact series (it would be too long here): its grid error "
-                    "is not known",)
+            return ("the field was not checked against the exact series (not asked for, or too long here): its "
+                    "grid error is not known",)
         if d.reference_error_field > GRID_TOLERANCE:
             return (f"the grid does not resolve this case: the field differs from the exact series by "
                     f"{100 * d.reference_error_field:.3g} % of max v (more than {100 * GRID_TOLERANCE:g} %), "

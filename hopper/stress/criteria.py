@@ -86,21 +86,24 @@ def lowest_limit(phi: float, phi_w: float) -> float:
     `mass_flow_criteria` without a DEM transition (the one criterion's limit where only one answers), below which
     every criterion gives mass flow. The velocity criterion is searched only below the others' lowest, which is all
     that can lower it: four times cheaper at φ ≥ 30°, where its profile stays positive. NoRadialField where no
-    criterion gives a limit."""
-    from hopper.errors import NoRadialField
-    from hopper.stress.jenike_chart import chart_limit
-    from hopper.stress.limits import arnold_mclean_limit, existence_limit, velocity_limit
+    criterion gives a limit; NoMassFlowLimit where every one that answers puts it at or above TOP only (a field up to
+    89.9°: mass flow at every half-angle)."""
+    from hopper.errors import NoMassFlowLimit, NoRadialField
+    from hopper.stress.limits import velocity_limit
 
-    existence = _criterion("existence", lambda: existence_limit(phi, phi_w, "cone"), TOP)
-    others = (existence, _criterion("arnold_mclean", lambda: arnold_mclean_limit(phi, phi_w)),
-              _criterion("chart", lambda: chart_limit(phi, phi_w, "cone").critical_half_angle))
+    others = _searchless_criteria(phi, phi_w)
     values = [c.value if c.value is not None else c.at_least for c in others]
     values = [v for v in values if v is not None]
     if not values:
         raise NoRadialField("no mass-flow criterion gives a limit: " + "; ".join(c.reason for c in others if c.reason))
     lowest = min(values)
     velocity = _criterion("velocity", lambda: velocity_limit(phi, phi_w, "cone", up_to=lowest))
-    return min(lowest, velocity.value) if velocity.value is not None else lowest
+    if velocity.value is not None:
+        return min(lowest, velocity.value)
+    if not any(c.value is not None for c in others):
+        raise NoMassFlowLimit(f"every mass-flow criterion that answers puts the limit at or above {lowest:g}° (the "
+                              f"conical radial field exists up to {TOP:g}°): mass flow at every half-angle")
+    return lowest
 
 
 def _criterion(name: str, compute, at_least: float | None = None) -> Criterion:
@@ -118,15 +121,23 @@ def _criterion(name: str, compute, at_least: float | None = None) -> Criterion:
 
 def mass_flow_criteria(phi: float, phi_w: float, dem_transition: float | None = None) -> MassFlowCriteria:
     """Every criterion's limit for a cone (deg in, deg out), with the DEM's transition if one was measured."""
-    from hopper.stress.jenike_chart import chart_limit
-    from hopper.stress.limits import arnold_mclean_limit, existence_limit, velocity_limit
+    from hopper.stress.limits import velocity_limit
 
-    existence = _criterion("existence", lambda: existence_limit(phi, phi_w, "cone"), TOP)
+    existence, arnold_mclean, chart = _searchless_criteria(phi, phi_w)
     top = existence.value if existence.value is not None else existence.at_least
     criteria = (existence,
                 _criterion("velocity", lambda: velocity_limit(phi, phi_w, "cone"), top),
-                _criterion("arnold_mclean", lambda: arnold_mclean_limit(phi, phi_w)),
-                _criterion("chart", lambda: chart_limit(phi, phi_w, "cone").critical_half_angle),
+                arnold_mclean, chart,
                 Criterion("dem", dem_transition, None if dem_transition is not None else
                           "no DEM cross-check of this material was given"))
     return MassFlowCriteria(phi, phi_w, criteria)
+
+
+def _searchless_criteria(phi: float, phi_w: float) -> tuple[Criterion, Criterion, Criterion]:
+    """The existence, Arnold–McLean and chart criteria of a cone (deg): all but the velocity search and the DEM."""
+    from hopper.stress.jenike_chart import chart_limit
+    from hopper.stress.limits import arnold_mclean_limit, existence_limit
+
+    return (_criterion("existence", lambda: existence_limit(phi, phi_w, "cone"), TOP),
+            _criterion("arnold_mclean", lambda: arnold_mclean_limit(phi, phi_w)),
+            _criterion("chart", lambda: chart_limit(phi, phi_w, "cone").critical_half_angle))

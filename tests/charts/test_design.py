@@ -25,13 +25,24 @@ def test_the_cone_chart_draws_the_field_limit_and_the_lowest_criterion():
 
 
 def test_the_wedge_chart_draws_jenikes_plane_flow_line_and_no_flow_factor_beyond_it():
-    """A wedge's boundary is Jenike's plane-flow line (φ = 25°, φ_w = 15°: 43.0°); the flow factor of mass flow is not
-    contoured beyond it (as hopper outlet and the flow-factor table refuse it there)."""
-    phi_ws = np.array([10.0, 15.0, 20.0])
+    """A wedge's boundary is Jenike's plane-flow line (φ = 25°: 43.0° at φ_w = 15°, its corner at φ_w ≈ 22°, funnel
+    flow at every half-angle above); the flow factor of mass flow is contoured nowhere `hopper outlet` and the
+    flow-factor table refuse it: each contour point lies left of the line (plus its error and one 1° grid step of
+    interpolation) at its own φ_w, and none lies above the corner."""
+    from hopper.outlet.design import plane_flow_check
+
+    phi_ws = np.arange(4.0, 24.5, 1.0)
     boundary = _boundary(25.0, phi_ws, lambda p, w: chart_limit(p, w, "wedge").critical_half_angle)
-    assert boundary[1] == chart_limit(25.0, 15.0, "wedge").critical_half_angle
-    figure = design_chart(25.0, "wedge", np.linspace(5.0, 60.0, 23), phi_ws)
-    assert _line(figure, "mass-flow limit (Jenike's")[1] == boundary[1]
-    contours = [c for c in figure.axes[0].collections if hasattr(c, "get_paths")]
-    xs = np.concatenate([p.vertices[:, 0] for c in contours for p in c.get_paths() if len(p.vertices)] or [[0.0]])
-    assert xs.max() <= boundary.max() + 2.5  # one grid step (2.5°) of contour interpolation at most
+    assert boundary[11] == chart_limit(25.0, 15.0, "wedge").critical_half_angle
+    figure = design_chart(25.0, "wedge", np.arange(5.0, 60.5, 1.0), phi_ws)
+    assert np.array_equal(_line(figure, "mass-flow limit (Jenike's"), boundary, equal_nan=True)
+    points = np.concatenate([p.vertices for c in figure.axes[0].collections if hasattr(c, "get_paths")
+                             for p in c.get_paths() if len(p.vertices)])
+    drawn = np.isfinite(boundary)  # the chart reads φ_w = 6°–21.98° at φ = 25°; below it, off the chart: not masked
+    first, last = phi_ws[drawn][0], phi_ws[drawn][-1]
+    on_chart = points[(points[:, 1] >= first) & (points[:, 1] <= last)]
+    line = np.interp(on_chart[:, 1], phi_ws[drawn], boundary[drawn] + 0.5)
+    assert on_chart.size and np.all(on_chart[:, 0] <= line + 1.0)
+    assert not np.any(points[:, 1] > last + 1.0)  # above the corner: no flow factor at any half-angle
+    with pytest.raises(Exception):
+        plane_flow_check(25.0, 23.0, 10.0)  # above the corner: funnel flow at any half-angle, so no contour there

@@ -54,6 +54,11 @@ def test_a_point_whose_fill_had_not_settled_is_kept_and_says_so():
     assert early["dimensionless_discharge"] is not None and "had not settled" in early["reason"]
     for dem in ({**_dem(), "settled": True}, _dem()):
         assert "settled" not in points.record(scene, dem, 0.3)["reason"]
+    from hopper.crosscheck.ensemble import point  # the sweep's point over its seeds says it too
+
+    members = [{**early, "seed": 1, "velocity_profile": None},
+               {**points.record(scene, _dem(), 0.3), "seed": 2, "velocity_profile": None}]
+    assert "seed 1 kept, though the fill had not settled" in point(members, 0.3)["reason"]
 
 
 def test_points_csv_round_trip(tmp_path):

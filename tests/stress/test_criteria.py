@@ -77,3 +77,14 @@ def test_no_criterion_no_lowest_limit():
     assert mass_flow_criteria(60.0, 50.0).spread is None
     with pytest.raises(NoRadialField, match="no mass-flow criterion gives a limit"):
         lowest_limit(60.0, 50.0)
+
+
+def test_a_limit_known_only_as_a_bound_is_no_limit():
+    """φ = 18°: the field exists up to 89.9° and no other criterion answers (Arnold–McLean none, off the chart), so
+    the lowest limit is only a bound, 89.9° or above: no limit, as --criterion existence says, not a value of 89.9."""
+    from hopper.errors import NoMassFlowLimit
+
+    c = mass_flow_criteria(18.0, 6.0)
+    assert all(x.value is None for x in c.criteria)
+    with pytest.raises(NoMassFlowLimit, match="at or above 89.9"):
+        lowest_limit(18.0, 6.0)
