@@ -86,14 +86,6 @@ def collision_time_eq13_2(m_p: float, K: float, C: float) -> float:
     return math.pi * m_p / math.sqrt(2.0 * m_p * K - C * C)
 
 
-RATIO_LIMITS = {"tangential_stiffness_ratio": 100.0, "rolling_stiffness_ratio": 100.0,
-                "tangential_damping_ratio": 5.0, "rolling_damping_ratio": 5.0}
-"""The largest ratios a contact law takes (choices, with margin) [D]: the time step resolves the normal spring,
-t_c/50 by default, so a tangential or rolling spring K_t = r K acting on the contact's rolling-and-sliding mass
-(about m/3.5 for spheres) stays stable (ω_t dt < 2) to r ≈ 500, and a dashpot C_t = r C (C ≤ critical) to r ≈ 9;
-beyond that the run's positions overflow to NaN. Defaults: 2/7 and 0.5 (LAMMPS's γ_t = γ_n/2)."""
-
-
 @dataclass(frozen=True)
 class ContactLaw:
     """One contact law (particle–particle or particle–wall).
@@ -151,10 +143,6 @@ class ContactLaw:
                     "rolling_damping_ratio"):
             if finite(key, getattr(self, key)) < 0:
                 raise InvalidInput(f"{key} must not be negative, got {getattr(self, key):g}")
-        for key, most in RATIO_LIMITS.items():
-            if getattr(self, key) > most:
-                raise InvalidInput(f"{key} = {getattr(self, key):g} is above {most:g}: the explicit time step no "
-                                   "longer resolves the spring or dashpot it scales")
         for key, allowed in (("friction_limit", FRICTION_LIMITS), ("dashpot_onset", DASHPOT_ONSETS),
                              ("torque_arm", TORQUE_ARMS), ("tangential_history", TANGENTIAL_HISTORIES)):
             if getattr(self, key) not in allowed:
@@ -211,6 +199,27 @@ def angular_frequencies(law: ContactLaw, m_eff: float, inertia_factor: float, st
     if law.rolling_friction > 0.0:
         wt2 += law.rolling_stiffness_ratio * stiffness * roll_arm2
     return math.sqrt(stiffness / m_eff), math.sqrt(wt2)
+
+
+def damping_rates(law: ContactLaw, m_eff: float, inertia_factor: float, dashpot: float,
+                  roll_arm2: float = 0.0) -> tuple[float, float]:
+    """Normal and tangential damping rates γ = C/m of one contact (1/s) [D], on the masses of angular_frequencies:
+    γ_n = C/m*, γ_t = C_t (1+α)/(α m*) with C_t = tangential_damping_ratio × C, plus the rolling dashpot's
+    C_r roll_arm2 (C_r = rolling_damping_ratio × C) when rolling resistance is on (a sum bounds the pair's, as there).
+    `dashpot` is C, or for Hertz its value at the reference overlap."""
+    gamma_t = law.tangential_damping_ratio * dashpot * (1.0 + inertia_factor) / (inertia_factor * m_eff)
+    if law.rolling_friction > 0.0:
+        gamma_t += law.rolling_damping_ratio * dashpot * roll_arm2
+    return dashpot / m_eff, gamma_t
+
+
+def stable_step(omega: float, gamma: float) -> float:
+    """The largest stable step (s) of the explicit central-difference scheme on a damped oscillator of undamped
+    angular frequency ω (rad/s) and damping rate γ = C/m (1/s): Δt = (2/ω)(√(1 + ζ²) − ζ), ζ = γ/(2ω) (Belytschko,
+    Liu & Moran, Nonlinear Finite Elements for Continua and Structures, 2000, §6.2 [R]); 2/ω undamped, 2/γ when
+    the dashpot dominates. Written as 2/(ω(√(1 + ζ²) + ζ)) so that a large ζ does not cancel."""
+    zeta = gamma / (2.0 * omega)
+    return 2.0 / (omega * (math.sqrt(1.0 + zeta * zeta) + zeta))
 
 
 @nb.njit(cache=True, fastmath=True, inline="always")

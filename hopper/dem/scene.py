@@ -64,7 +64,7 @@ import numpy as np
 
 from hopper.dem import measure
 from hopper.dem.budget import check_memory, check_work
-from hopper.dem.contact import ContactLaw, angular_frequencies, collision_time_eq13_2
+from hopper.dem.contact import ContactLaw, angular_frequencies, collision_time_eq13_2, damping_rates, stable_step
 from hopper.dem.fill import random_fill
 from hopper.dem.scene_schema import read_scene
 from hopper.dem.system import INERTIA_FACTOR, System, particle_mass
@@ -243,7 +243,9 @@ class Scene:
         return m
 
     def collision_time(self) -> dict:
-        """Binary collision time t_c (eq. 13.2) of the fastest contact, and the stability limit 2/ω_max [D].
+        """Binary collision time t_c (eq. 13.2) of the fastest contact, and the stability limit [D]: the smallest
+        contact.stable_step over the normal and the tangential (with rolling) motion of both contact laws, 2/ω
+        undamped, shortened by each dashpot; `dt_limit_by` names the motion that sets it.
 
         The fastest contact is the smallest pair (particle–particle: reduced mass m_min/2; particle–wall:
         m_min). For Hertz the stiffness is the effective linear one at the overlap reached by a head-on impact
@@ -251,7 +253,7 @@ class Scene:
         r_min = 0.5 * self.d_min
         m_min = self.smallest_mass()
         alpha = INERTIA_FACTOR[self.dim]
-        t_c, omega = math.inf, 0.0
+        t_c, stable, limit_by = math.inf, math.inf, ""
         inertia = alpha * m_min * r_min * r_min
         # R*² (1/I_i + 1/I_j) for the rolling spring (contact.angular_frequencies); a wall is immovable. The wall
         # arm R* = 2ρR/(2ρ − R) exceeds R on a concave revolved wall of radius ρ > R (walls.wall_reff)
@@ -271,10 +273,19 @@ class Scene:
             if 4 * meff * k <= c * c:
                 raise InvalidInput(f"{table}: the dashpot is over-critical (no rebound); lower damping_rate")
             wn, wt = angular_frequencies(law, meff, alpha, k, arm2)
+            gn, gt = damping_rates(law, meff, alpha, c, arm2)
+            if not math.isfinite(gt):
+                raise InvalidInput(f"{table}: the tangential or rolling dashpot (tangential_damping_ratio = "
+                                   f"{law.tangential_damping_ratio:g}, rolling_damping_ratio = "
+                                   f"{law.rolling_damping_ratio:g}) is outside the range a time step can be found for")
             # eq. 13.2 is written for two equal particles, m_p = 2 m*
             t_c = min(t_c, collision_time_eq13_2(2.0 * meff, k, c))
-            omega = max(omega, wn, wt)
-        return {"t_c": t_c, "dt_stable": 2.0 / omega}
+            for motion, omega, gamma in (("normal spring and dashpot", wn, gn),
+                                         ("tangential and rolling springs and dashpots (tangential_damping_ratio, "
+                                          "rolling_damping_ratio)", wt, gt)):
+                if omega > 0 and stable_step(omega, gamma) < stable:
+                    stable, limit_by = stable_step(omega, gamma), f"{table}'s {motion}"
+        return {"t_c": t_c, "dt_stable": stable, "dt_limit_by": limit_by}
 
     def dt_source(self) -> str:
         """Which keys set the time step (for messages)."""
@@ -290,8 +301,8 @@ class Scene:
             dt = tc["t_c"] / self.run["steps_per_collision"]
         key = "run.dt" if self.run["dt"] is not None else "run.steps_per_collision"
         if dt >= tc["dt_stable"]:
-            raise InvalidInput(f"{key}: dt = {dt:.3g} s is above the stability limit 2/ω = {tc['dt_stable']:.3g} s "
-                               f"(t_c = {tc['t_c']:.3g} s); use dt ≤ t_c/20")
+            raise InvalidInput(f"{key}: dt = {dt:.3g} s is above the stability limit {tc['dt_stable']:.3g} s set by "
+                               f"{tc['dt_limit_by']} (t_c = {tc['t_c']:.3g} s); use a smaller time step")
         if not dt > 0:
             raise InvalidInput(f"{key}: the time step dt = {dt:g} s underflows ({self.dt_source()})")
         return dt

@@ -44,8 +44,7 @@ def test_examples_load(path):
     ({"wall_contact__rolling_friction": -1.0}, "wall_contact.rolling_friction"),
     ({"contact__rolling_stiffness_ratio": -1.0}, "contact.rolling_stiffness_ratio"),
     ({"contact__rolling_damping_ratio": "0.5"}, "contact.rolling_damping_ratio"),
-    ({"contact__tangential_damping_ratio": 1e308}, "contact.tangential_damping_ratio"),  # NaN positions at once
-    ({"contact__rolling_stiffness_ratio": 1e3}, "contact.rolling_stiffness_ratio"),  # beyond the step's stability
+    ({"contact__tangential_damping_ratio": 1e308}, "contact: the tangential or rolling dashpot"),  # NaN positions
     ({"scene__dimension": 4}, "scene.dimension"),
     ({"fill__radius": 20.0}, "fill.radius"),  # particles would overlap the walls
     ({"fill__bottom": 0.1}, "fill.bottom"),  # particles would overlap the plug
@@ -108,11 +107,26 @@ def test_a_wall_across_the_outlet_is_refused_and_one_beside_it_accepted():
 def test_time_step_is_t_c_over_n():
     sc = scene_from_dict(edit(run__steps_per_collision=40.0))
     assert sc.time_step() == pytest.approx(sc.collision_time()["t_c"] / 40)
-    # the stability limit 2/ω is refused exactly at the boundary
+    # the stability limit (contact.stable_step) is refused exactly at the boundary
     lim = sc.collision_time()["dt_stable"]
     with pytest.raises(InvalidInput, match="run.dt"):
         scene_from_dict(edit(run__dt=lim * 1.0001))
     assert scene_from_dict(edit(run__dt=lim * 0.5)).time_step() == lim * 0.5
+
+
+def test_a_dashpot_too_stiff_for_the_time_step_is_refused_naming_it():
+    """The explicit step is stable to (2/ω)(√(1 + ζ²) − ζ) (contact.stable_step): a tangential dashpot 40 times the
+    normal one at ε = 0.1 shortens it below t_c/20, the default step, so the scene is refused naming the tangential
+    dashpot; LAMMPS's default ratio 0.5 leaves it several times above t_c/20. The closed form meets its limits: 2/ω
+    undamped, 2/γ for a dashpot that dominates."""
+    from hopper.dem.contact import stable_step
+
+    assert stable_step(3.0, 0.0) == pytest.approx(2.0 / 3.0)
+    assert stable_step(1.0, 1e8) == pytest.approx(2e-8, rel=1e-6)
+    with pytest.raises(InvalidInput, match="tangential and rolling springs and dashpots"):
+        scene_from_dict(edit(contact__tangential_damping_ratio=40.0, contact__restitution=0.1))
+    ok = scene_from_dict(edit(contact__restitution=0.1))
+    assert ok.collision_time()["dt_stable"] > 3 * ok.collision_time()["t_c"] / 20
 
 
 def test_flat_bottomed_bin_needs_a_width():
