@@ -112,6 +112,11 @@ def dem_run(ctx: click.Context, scene_file: str, as_json: bool, dump_dir: str | 
         raise InvalidInput("--deck is for --engine lammps (the LAMMPS deck it writes)")
     if engine == "lammps" and checkpoint is not None:
         raise InvalidInput("--checkpoint is for the in-house engine: --engine lammps runs from the fill to the end")
+    given = ctx.get_parameter_source
+    if dump_dir is None and dump_every is not None:
+        raise InvalidInput("--dump-every goes with --dump DIR (the snapshots it spaces)")
+    if checkpoint is None and given("checkpoint_every") is click.core.ParameterSource.COMMANDLINE:
+        raise InvalidInput("--checkpoint-every goes with --checkpoint FILE (the file it rewrites)")
     files.check_not_inputs([path for path in (checkpoint,) if path is not None]
                            + ([os.path.join(dump_dir, "fields.csv")] if dump_dir is not None else []), [scene_file])
     if checkpoint is not None and not os.path.exists(checkpoint):

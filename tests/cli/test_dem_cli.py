@@ -693,6 +693,8 @@ def test_engine_lammps_gives_the_same_json_and_a_deck_that_reruns(tmp_path):
     (["--deck", "x.lmp"], "--deck is for --engine lammps"),
     (["--oversubscribe"], "--oversubscribe is for --engine lammps"),
     (["--engine", "lammps", "--checkpoint", "ck.npz"], "--checkpoint is for the in-house engine"),
+    (["--dump-every", "10"], "--dump-every goes with --dump"),  # an option that would do nothing is refused
+    (["--checkpoint-every", "5"], "--checkpoint-every goes with --checkpoint"),
 ])
 def test_engine_options_are_checked(tmp_path, user_error, args, needle):
     user_error(run("dem", "run", write(tmp_path / "tiny3d.toml", TINY3D), *args), needle)
