@@ -82,6 +82,8 @@ def hourglass_limit_caveat(m: int, phi: float) -> str | None:
     Λ = (K+1)/((m+1)K − (m+2)) (hourglass_speed_number) grows without bound as K falls to (m+2)/(m+1), so a φ
     (radians) a degree lower than measured can double the rate. Caveats a φ where +1° moves the rate by more than
     HOURGLASS_SENSITIVITY."""
+    if phi + math.radians(1.0) >= math.pi / 2:  # within 1° of φ = 90°, far from the limit: K grows without bound
+        return None
     lam = hourglass_speed_number(m, phi)
     change = 1.0 - math.sqrt(hourglass_speed_number(m, phi + math.radians(1.0)) / lam)
     if change <= HOURGLASS_SENSITIVITY:

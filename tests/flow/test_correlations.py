@@ -56,6 +56,7 @@ def test_hourglass_caveats_a_rate_that_rests_on_phi_near_its_limit(m, limit_deg)
     just_above = c.hourglass_limit_caveat(m, math.radians(limit_deg + 0.5))
     assert just_above is not None and f"φ = {limit_deg:.1f}°" in just_above
     assert c.hourglass_limit_caveat(m, math.radians(35.0)) is None
+    assert c.hourglass_limit_caveat(m, math.radians(89.5)) is None  # φ + 1° would pass 90°, where K is infinite
     lam = [c.hourglass_speed_number(m, math.radians(p)) for p in (35.0, 36.0)]
     assert 1 - math.sqrt(lam[1] / lam[0]) < c.HOURGLASS_SENSITIVITY / 2
 
