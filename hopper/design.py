@@ -553,7 +553,9 @@ def _pattern_text(r: FlowPattern) -> str:
     despite = "although " if r.flow_pattern != "mass" and r.margin >= 0 else ""
     spread = None if r.criteria is None else r.criteria.spread
     if spread is not None and r.margin_error == spread[1] - spread[0]:  # the criteria's spread is the error (φ < 28°)
-        error = f" (the criteria spread over {spread[0]:.2f}°–{spread[1]:.2f}°)"
+        below = r.margin_to_lowest  # below the lowest criterion every criterion gives mass flow
+        error = (f" (the criteria spread over {spread[0]:.2f}°–{spread[1]:.2f}°"
+                 + (f": {below:.2f}° below the lowest" if below > 0 else "") + ")")
     else:
         error = f" (±{r.margin_error:.3g}°)" if r.margin_error is not None else ""
     return (f"{r.flow_pattern} flow: {despite}{abs(r.margin):.2f}° {word} the mass-flow limit "

@@ -103,9 +103,19 @@ class FlowPattern(StepResult):
     def margin_error(self) -> float | None:
         return self.outcome.error
 
+    @property
+    def margin_to_lowest(self) -> float | None:
+        """The lowest criterion − half-angle (deg): how far below the angle under which every criterion gives mass
+        flow the hopper is (negative above it); None without the criteria's spread."""
+        spread = None if self.criteria is None else self.criteria.spread
+        if spread is None or self.mass_flow_limit is None or self.margin is None:
+            return None
+        return spread[0] - (self.mass_flow_limit - self.margin)
+
     def to_dict(self) -> dict:
         return {**self._head(), "flow_pattern": self.flow_pattern, "flow_pattern_uncertain": self.uncertain,
                 "mass_flow_limit": self.mass_flow_limit, "margin": self.margin, "margin_error": self.margin_error,
+                "margin_to_lowest_criterion": self.margin_to_lowest,
                 "reason": self.reason, **({} if self.criteria is None else self.criteria.to_dict()),
                 **({} if self.wall is None else {"phi_w": self.wall.phi_w, "phi_w_source": self.wall.source})}
 

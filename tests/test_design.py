@@ -481,8 +481,10 @@ def test_below_phi_28_the_spread_of_the_criteria_is_the_margins_error_and_inside
     assert (r.flow_pattern, r.uncertain) == ("mass", False)
     assert r.margin_error == pytest.approx(hi - lo) and r.margin_error > 5.0
     assert r.to_dict()["limit_spread"] == [lo, hi] and len(r.criteria.criteria) == 5
+    assert r.margin_to_lowest == pytest.approx(lo - 20.0)  # below the lowest criterion every criterion gives mass flow
+    assert r.to_dict()["margin_to_lowest_criterion"] == r.margin_to_lowest
     r = _verdict_of("cone", 25.0, 15.0, 42.0)
-    assert r.uncertain and r.reason.startswith("uncertain")
+    assert r.uncertain and r.reason.startswith("uncertain") and r.margin_to_lowest < 0
 
 
 def test_the_discharge_step_leads_with_the_recommended_rate_whose_velocity_the_regime_takes():
