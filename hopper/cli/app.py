@@ -54,9 +54,27 @@ def interrupted(message: str = "") -> None:
     sys.exit(EXIT_INTERRUPTED)
 
 
+class HopperCommand(click.Command):
+    """A command that refuses --markdown with --json (each prints the whole result its own way)."""
+
+    def invoke(self, ctx):  # noqa: D102
+        if ctx.params.get("markdown") and ctx.params.get("as_json"):
+            raise click.UsageError("--markdown and --json: one of them at a time")
+        return super().invoke(ctx)
+
+
+class CommandGroup(click.Group):
+    """A group of hopper's commands (`hopper bench`, `hopper chart`): each is a HopperCommand."""
+
+    command_class = HopperCommand
+
+
 class HopperGroup(click.Group):
     """A click group that turns every user error into one line on stderr and exit status 2, and Ctrl-C anywhere
     into one line `hopper: interrupted` and exit status 130."""
+
+    command_class = HopperCommand
+    group_class = CommandGroup
 
     def make_context(self, *args, **kwargs):  # noqa: D102
         with _carry_interrupt():
@@ -125,12 +143,12 @@ def main() -> None:
     """
 
 
-@main.group(cls=click.Group)
+@main.group(cls=CommandGroup)
 def bench() -> None:
     """Speed against error: work-precision tables for the solvers."""
 
 
-@main.group(cls=click.Group)
+@main.group(cls=CommandGroup)
 def chart() -> None:
     """Design charts written to an image file (PNG by default, SVG/PDF by extension)."""
 

@@ -102,3 +102,16 @@ def test_the_crosscheck_help_quotes_the_overlap_limit_it_defaults_to():
 
     text = CliRunner().invoke(main, ["crosscheck", "--help"]).output
     assert f"accepts, {MAX_STATIC_OVERLAP:g}:" in " ".join(text.split())
+
+
+def test_markdown_and_json_together_are_refused():
+    """Each prints the whole result its own way; given both, one would be dropped without a word. Every command with
+    both options is a HopperCommand, which refuses the pair before any work (here the 1,000-limit bench)."""
+    from hopper.cli.app import HopperCommand
+
+    both = [path for path, command in _commands()
+            if {"markdown", "as_json"} <= {p.name for p in command.params}]
+    assert len(both) >= 8
+    assert all(isinstance(command, HopperCommand) for path, command in _commands() if path in both)
+    result = CliRunner().invoke(main, ["bench", "limits", "--markdown", "--json"])
+    assert result.exit_code == 2 and "--markdown and --json: one of them at a time" in result.output
