@@ -16,7 +16,9 @@ from hopper.stress.jenike_chart import chart_limit, chart_lines
 from hopper.stress.limits import arnold_mclean_half_angle, critical_half_angle
 
 
-def _curve(function, phi: float, phi_ws) -> np.ndarray:
+def limit_curve(function, phi: float, phi_ws) -> np.ndarray:
+    """function(φ, φ_w) (deg) at each φ_w, NaN where there is none: φ_w ≥ φ, no limit or field, off the chart, or a
+    negative value (Arnold–McLean's where it gives no limit)."""
     def value(phi_w):
         if phi_w >= phi:
             return np.nan
@@ -55,15 +57,15 @@ def boundary_chart(phis=(30.0, 40.0, 50.0, 60.0), phi_ws=None, geometry: str = "
     top = 0.0
     for colour, phi in zip(("tab:blue", "tab:red", "tab:green", "tab:purple", "tab:orange", "tab:brown"), phis):
         if geometry == "wedge":
-            x, limit = _with_corner(phi, phi_ws, _curve(lambda p, w: chart_limit(p, w, "wedge").critical_half_angle,
-                                                        phi, phi_ws))
+            x, limit = _with_corner(phi, phi_ws, limit_curve(
+                lambda p, w: chart_limit(p, w, "wedge").critical_half_angle, phi, phi_ws))
             ax.plot(x, limit, "-", color=colour, label=_label(f"φ = {phi:g}°, Jenike's plane-flow chart (Schulze)",
                                                               limit, "off the chart here"))
         else:
-            limit = _curve(lambda p, w: critical_half_angle(p, w, "cone"), phi, phi_ws)
+            limit = limit_curve(lambda p, w: critical_half_angle(p, w, "cone"), phi, phi_ws)
             ax.plot(phi_ws, limit, "-", color=colour, label=_label(f"φ = {phi:g}°, radial field (Jenike)", limit,
                                                                    "no limit in this range"))
-            approx = _curve(arnold_mclean_half_angle, phi, phi_ws)
+            approx = limit_curve(arnold_mclean_half_angle, phi, phi_ws)
             ax.plot(phi_ws, approx, "--", color=colour, label=_label(f"φ = {phi:g}°, Arnold–McLean", approx,
                                                                      "no limit in this range"))
         if np.any(np.isfinite(limit)):

@@ -8,21 +8,10 @@ from matplotlib.figure import Figure
 
 from hopper import validation
 from hopper.charts.layout import single_axes
-from hopper.errors import HopperError, InvalidInput
+from hopper.errors import InvalidInput
 
 FF_LEVELS = (1.2, 1.3, 1.4, 1.6, 1.8, 2.0, 2.5, 3.0, 4.0, 6.0, 10.0)
 """Flow-factor contours drawn, those of Jenike's charts (Schulze, Figs. 10.30–10.45)."""
-
-
-def _boundary(phi: float, phi_ws: np.ndarray, limit) -> np.ndarray:
-    """limit(φ, φ_w) (deg) at each φ_w, NaN where there is none (φ_w ≥ φ, no limit, off the chart)."""
-    out = []
-    for phi_w in phi_ws:
-        try:
-            out.append(np.nan if phi_w >= phi else limit(phi, float(phi_w)))
-        except HopperError:
-            out.append(np.nan)
-    return np.array(out, dtype=float)
 
 
 def _funnel(phi: float, phi_w: float, half_angle: float) -> bool:
@@ -60,6 +49,7 @@ def design_chart(phi: float, geometry: str, half_angles, phi_ws, design=None) ->
     field limit (dashed) and its lowest criterion (dotted, hopper.stress.criteria.lowest_limit), a wedge's Jenike
     plane-flow line (dashed; no ff where `hopper outlet` finds funnel flow, hopper.outlet.design.plane_flow_check);
     the φ_w ≥ φ band shaded."""
+    from hopper.charts.boundary import limit_curve
     from hopper.outlet.arching import flow_factor_grid
     from hopper.stress.criteria import lowest_limit
     from hopper.stress.jenike_chart import chart_limit
@@ -73,8 +63,8 @@ def design_chart(phi: float, geometry: str, half_angles, phi_ws, design=None) ->
         raise InvalidInput("a design chart needs at least two half-angles and two wall friction angles (ranges "
                            "start:stop:step)")
     grid = flow_factor_grid(phi, half_angles, phi_ws, geometry)
-    boundary = _boundary(phi, phi_ws, lambda p, w: critical_half_angle(p, w) if geometry == "cone" else
-                         chart_limit(p, w, "wedge").critical_half_angle)
+    boundary = limit_curve(lambda p, w: critical_half_angle(p, float(w)) if geometry == "cone" else
+                           chart_limit(p, float(w), "wedge").critical_half_angle, phi, phi_ws)
     if geometry == "wedge":  # beyond Jenike's plane-flow line the flow factor of mass flow does not apply
         grid = np.array([[np.nan if _funnel(phi, w, t) else grid[i, j] for j, w in enumerate(phi_ws)]
                          for i, t in enumerate(half_angles)])
@@ -85,7 +75,7 @@ def design_chart(phi: float, geometry: str, half_angles, phi_ws, design=None) ->
         ax.clabel(lines, fmt="ff = %g", fontsize="small")
     mass_edge = boundary
     if geometry == "cone":
-        mass_edge = _boundary(phi, phi_ws, lowest_limit)
+        mass_edge = limit_curve(lambda p, w: lowest_limit(p, float(w)), phi, phi_ws)
         ax.plot(boundary, phi_ws, "--", color="tab:red", label="mass-flow limit (radial field)")
         ax.plot(mass_edge, phi_ws, ":", color="tab:red", lw=2.0,
                 label="every mass-flow criterion gives mass flow left of this (hopper table critical)")

@@ -2,7 +2,8 @@
 import numpy as np
 import pytest
 
-from hopper.charts.design import _boundary, design_chart
+from hopper.charts.boundary import limit_curve
+from hopper.charts.design import design_chart
 from hopper.stress.criteria import lowest_limit
 from hopper.stress.jenike_chart import chart_limit
 from hopper.stress.limits import critical_half_angle
@@ -32,7 +33,7 @@ def test_the_wedge_chart_draws_jenikes_plane_flow_line_and_no_flow_factor_beyond
     from hopper.outlet.design import plane_flow_check
 
     phi_ws = np.arange(4.0, 24.5, 1.0)
-    boundary = _boundary(25.0, phi_ws, lambda p, w: chart_limit(p, w, "wedge").critical_half_angle)
+    boundary = limit_curve(lambda p, w: chart_limit(p, w, "wedge").critical_half_angle, 25.0, phi_ws)
     assert boundary[11] == chart_limit(25.0, 15.0, "wedge").critical_half_angle
     figure = design_chart(25.0, "wedge", np.arange(5.0, 60.5, 1.0), phi_ws)
     assert np.array_equal(_line(figure, "mass-flow limit (Jenike's"), boundary, equal_nan=True)
