@@ -199,7 +199,8 @@ class RadialField:
     def to_dict(self) -> dict:
         """The field's numbers under the JSON vocabulary (hopper.units); angles in degrees."""
         return {
-            "model": "radial stress field (Jenike; Mohr–Coulomb, hoop stress = major principal stress)",
+            "model": "radial stress field (Jenike; Mohr–Coulomb, " + ("hoop stress = major principal stress)"
+                                                                    if self.geometry == "cone" else "plane strain)"),
             "geometry": self.geometry,
             "phi": self.phi,
             "phi_w": self.phi_w,
