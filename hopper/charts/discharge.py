@@ -69,7 +69,9 @@ def discharge_chart(phis=(20.0, 25.0), phi_w: float = 15.0, geometry: str = "con
     symbol = "d_o" if geometry == "cone" else "B"
     ax.set_xlabel("hopper half-angle θ_w (degrees from vertical)")
     ax.set_ylabel(f"dimensionless discharge V/√(g {symbol})")
-    ax.set_title(f"Discharge of a {geometry} hopper, wall friction φ_w = {phi_w:.3g}°")
+    size = ("no size term (no particle diameter)" if outlet is None or particle_diameter is None else
+            f"{'D' if geometry == 'cone' else 'B'}/d = {outlet / particle_diameter:.3g}, size term k = {annulus_k:g}")
+    ax.set_title(f"Discharge of a {geometry} hopper, wall friction φ_w = {phi_w:.3g}°; {size}", fontsize="medium")
     ax.set_xlim(0.0, max(float(half_angles.max()), 1.0))
     ax.set_ylim(0.0, Y_MAX)
     ax.grid(alpha=0.3)
