@@ -211,8 +211,9 @@ class Table:
         def cell(v):
             return MISSING if v is None else f"{v:.{digits}g}"
 
-        head = (f"| {AXIS_NAMES.get(self.row_label, self.row_label)} \\ "
-                f"{AXIS_NAMES.get(self.column_label, self.column_label)} | " + " | ".join(map(label, self.columns)) + " |")
+        corner = (f"{AXIS_NAMES.get(self.row_label, self.row_label)} \\ "
+                  f"{AXIS_NAMES.get(self.column_label, self.column_label)}")
+        head = f"| {corner} | " + " | ".join(map(label, self.columns)) + " |"
         rule = "|" + "---|" * (len(self.columns) + 1)
         body = [f"| {label(r)} | " + " | ".join(cell(v) for v in cells) + " |"
                 for r, cells in zip(self.rows, self.values)]

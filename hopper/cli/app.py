@@ -138,8 +138,9 @@ def main() -> None:
     Angles in degrees, lengths in metres, densities in kg/m³, stresses in kPa (units in brackets in every
     help text). phi is the effective angle of internal friction, phi_w the wall friction angle, the
     half-angle is measured from the vertical. Every command that prints a result takes --json; the
-    file a result goes to is -o/--output (side files have named options: --report, --checkpoint, ...). Exit status: 0 done, 2 bad input or no answer (one line on
-    stderr saying why), 3 a DEM run that measured no discharge rate, 130 interrupted, 1 a bug in hopper.
+    file a result goes to is -o/--output (side files have named options: --report, --checkpoint, ...).
+    Exit status: 0 done, 2 bad input or no answer (one line on stderr saying why), 3 a DEM run that measured
+    no discharge rate, 130 interrupted, 1 a bug in hopper.
     """
 
 

@@ -7,7 +7,8 @@ from hopper.cli.app import emit, main, out
 from hopper.tables import CRITERIA, FORMATS, KINDS, WALL_QUANTITIES
 
 #: the options each kind of table reads (the others are refused when given, not ignored)
-OPTIONS_OF = {"critical": {"criterion"}, "discharge": {"half_angle", "model", "outlet", "particle_diameter", "annulus_k"},
+OPTIONS_OF = {"critical": {"criterion"},
+              "discharge": {"half_angle", "model", "outlet", "particle_diameter", "annulus_k"},
               "wall-stress": {"half_angle", "quantity"}, "flow-factor": {"half_angle"}}
 
 

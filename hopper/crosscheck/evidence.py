@@ -166,8 +166,9 @@ def markdown(rows: list[dict]) -> str:
             continue
         seen.append(key)
         lo, hi = r["half_angle_min"], r["half_angle_max"]
-        scene = (f"{r['geometry']} φ = {r['phi']:.1f}°, φ_w = {r['phi_w']:.1f}°, " + (f"{lo:g}°" if lo == hi else
-                 f"{lo:g}°–{hi:g}°") + f", {'D' if r['geometry'] == 'cone' else 'B'}/d = {r['outlet_over_diameter']:.3g}")
+        angles = f"{lo:g}°" if lo == hi else f"{lo:g}°–{hi:g}°"
+        size = f"{'D' if r['geometry'] == 'cone' else 'B'}/d = {r['outlet_over_diameter']:.3g}"
+        scene = f"{r['geometry']} φ = {r['phi']:.1f}°, φ_w = {r['phi_w']:.1f}°, {angles}, {size}"
         before = keyed.get((*key, "off"), keyed.get((*key, "on")))
         lines.append(f"| {scene} | {r['flow_pattern']} | {r['model']} | {pct(before)} | {pct(keyed.get((*key, 'on')))} |")
     return "\n".join(lines)

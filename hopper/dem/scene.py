@@ -283,8 +283,9 @@ class Scene:
             for motion, omega, gamma in (("normal spring and dashpot", wn, gn),
                                          ("tangential and rolling springs and dashpots (tangential_damping_ratio, "
                                           "rolling_damping_ratio)", wt, gt)):
-                if omega > 0 and stable_step(omega, gamma) < stable:
-                    stable, limit_by = stable_step(omega, gamma), f"{table}'s {motion}"
+                step = stable_step(omega, gamma) if omega > 0 else math.inf
+                if step < stable:
+                    stable, limit_by = step, f"{table}'s {motion}"
         return {"t_c": t_c, "dt_stable": stable, "dt_limit_by": limit_by}
 
     def dt_source(self) -> str:

@@ -217,9 +217,10 @@ def test_a_clogged_outlet_gives_no_rate_and_says_so():
 
 
 def test_a_fill_opened_before_it_settled_says_so(tmp_path):
-    """fill.settle_steps = 3000 (a quarter of a free-fall time) opens the outlet while the poured fill still falls: the kinetic energy per particle at
-    the opening is far above fill.ke_threshold, the result is not `settled` and its text says so. The criterion's own
-    settling meets the threshold. A checkpoint of the older layout (six scalars) resumes with `settled` unknown."""
+    """fill.settle_steps = 3000 (a quarter of a free-fall time) opens the outlet while the poured fill still falls:
+    the kinetic energy per particle at the opening is far above fill.ke_threshold, the result is not `settled` and
+    its text says so. The criterion's own settling meets the threshold. A checkpoint of the older layout (six
+    scalars) resumes with `settled` unknown."""
     from hopper.dem.simulate import format_run
 
     early = Simulation(scene(fill__settle_steps=3000, run__discharge_time=2.0)).run()
