@@ -18,8 +18,9 @@ Model choice, per question:
   the fluid. It leads with the recommended one, the model with the smallest measured error against the DEM evidence
   for the scene (in the flow pattern the DEM found there, where a sweep measured it), with its band
   (hopper.flow.recommend), whose rate the regime checks take; the outlet and regime steps qualify it (`qualified`).
-* wall loads: the radial field, the slice method and Janssen (hopper.stress.walls); Janssen alone for a flat bottom
-  or funnel flow; a wall-friction table's φ_w at the stress the loads act at (WallFriction.at_load).
+* wall loads: the radial field, the slice method, EN 1991-4's filling load and Janssen (hopper.stress.walls), the
+  peak over them; in funnel flow the filling load and Janssen; Janssen alone for a flat bottom; a wall-friction
+  table's φ_w at the stress the loads act at (WallFriction.at_load).
 * outlet: Jenike's design (hopper.outlet.design) against arching in mass flow, against ratholes in funnel flow.
 * funnel-flow field: the kinematic model (FiPy) for a flat-bottomed bin.
 * regime: the dimensional checks of hopper.regime at the outlet, before the quasi-static results are trusted.
@@ -95,7 +96,8 @@ class Design:
 STEP_MODELS = {
     "flow_pattern": "flow pattern (Arnold–McLean, the radial stress field or Jenike's plane-flow chart)",
     "discharge": "discharge models (hopper.flow.recommend)",
-    "wall_loads": "radial stress field, slice method and Janssen (hopper.stress.walls)",
+    "wall_loads": "radial stress field, slice method (discharge), EN 1991-4's filling load and Janssen "
+                  "(hopper.stress.walls)",
     "outlet": "Jenike outlet design (hopper.outlet.design)",
     "funnel_flow": "kinematic model (hopper.flow.kinematic)",
     "regime": "dimensional analysis at the outlet (Brennen 2005, §13.3, §13.6)",
@@ -314,7 +316,7 @@ def wall_loads(scene: DesignScene, pattern: str) -> WallLoads:
     import numpy as np
 
     m, h = scene.material, scene.hopper
-    if h.flat_bottom or pattern == "funnel":
+    if h.flat_bottom:
         from hopper.stress.janssen import JAKY_SOURCE, JanssenBin, jaky_lateral_ratio
 
         section = "circular" if h.geometry == "cone" else "plane"
@@ -324,11 +326,32 @@ def wall_loads(scene: DesignScene, pattern: str) -> WallLoads:
                                     math.tan(math.radians(phi_w)), JAKY_SOURCE).wall_normal_pa(h.bin_height)) / 1e3
 
         wall = wall_angle_used(scene, peak, "Janssen's wall normal stress at the bottom of the bin")
-        bottom = 0.0 if h.flat_bottom else 0.5 * h.bin_width / math.tan(math.radians(h.half_angle))
-        return WallLoads(Outcome("Janssen (bin wall, at its bottom)"),
-                         PeakWallStress(peak(wall.phi_w), bottom,
-                                        "the bin floor" if h.flat_bottom else "the hopper's virtual apex", "bin"),
-                         wall, "funnel flow: the hopper wall's passive stresses do not develop; Janssen's bin pressure")
+        return WallLoads(Outcome("Janssen (bin wall, at its bottom)"), PeakWallStress(peak(wall.phi_w), 0.0,
+                                                                                      "the bin floor", "bin"),
+                         wall, "a flat bottom: Janssen's bin pressure")
+    if pattern == "funnel":
+        from hopper.stress.walls import filling_loads_checked
+
+        def filled(phi_w: float):
+            return filling_loads_checked(m.phi, phi_w, h.half_angle, h.geometry, h.outlet, h.bin_width,
+                                         h.bin_height, m.bulk_density, rows=101)
+
+        def funnel_peak(phi_w: float) -> tuple[float, float, str]:
+            f = filled(phi_w)
+            hopper, bin_ = f.hopper_wall_normal_pa / 1e3, f.bin_wall_normal_pa / 1e3
+            i, j = int(np.argmax(hopper)), int(np.argmax(bin_))
+            transition = f.filling_slice.transition_height_m
+            if hopper[i] >= bin_[j]:
+                return float(hopper[i]), float(f.heights_m[i]), "hopper"
+            return float(bin_[j]), transition + h.bin_height - float(f.bin_depths_m[j]), "bin"
+
+        wall = wall_angle_used(scene, lambda w: funnel_peak(w)[0], "the peak wall normal stress")
+        stress, height, region = funnel_peak(wall.phi_w)
+        return WallLoads(Outcome("EN 1991-4 filling load in the hopper, Janssen in the bin (hopper.stress.walls)"),
+                         PeakWallStress(stress, height, "the hopper's virtual apex", region,
+                                        "filling (EN 1991-4)" if region == "hopper" else None),
+                         wall, "funnel flow: the hopper wall's passive (discharge) stresses do not develop; the hopper "
+                               "carries its filling load (EN 1991-4's F_f), the bin Janssen's pressure")
     from hopper.stress.walls import wall_loads_checked
 
     @functools.lru_cache(maxsize=None)  # a table's φ_w: at_load solves the loads at the angle it returns, used below again
@@ -337,7 +360,8 @@ def wall_loads(scene: DesignScene, pattern: str) -> WallLoads:
                                   m.bulk_density, rows=101)
 
     def peak_of(result) -> tuple[str, np.ndarray]:
-        profiles = {"radial field": result.wall_normal_kpa, "slice method": result.slice_wall_normal_kpa}
+        profiles = {"radial field": result.wall_normal_kpa, "slice method": result.slice_wall_normal_kpa,
+                    "filling (EN 1991-4)": result.filling_wall_normal_kpa}
         return max(profiles.items(), key=lambda item: float(np.max(item[1])))
 
     wall = wall_angle_used(scene, lambda w: float(np.max(peak_of(loads(w))[1])), "the peak wall normal stress")

@@ -43,7 +43,7 @@ def test_the_json_holds_every_number_of_the_text():
             values.append(float(x))
 
     walk(json.loads(doc))
-    text = re.sub(r"time per step.*", "", r_text.stdout)
+    text = re.sub(r"time per step.*", "", r_text.stdout).replace("EN 1991-4", "")  # a standard's name, no number
     for token, percent in re.findall(r"(?<![\w.])([-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?)( ?%)?", text):
         x = float(token) / (100.0 if percent else 1.0)  # a percentage in the text is a fraction in the JSON
         if x in (0.0, 1.0, 2.0) or token in ("13", "0.59", "0.5", "0.7"):  # words and the checks' stated bounds
@@ -387,15 +387,23 @@ def test_wall_loads_take_phi_w_from_a_table_at_the_stress_they_act_at():
     assert given.steps["wall_loads"].wall.source == "given (material.phi_w)"
 
 
-def test_the_funnel_flow_janssen_peak_is_at_the_bottom_of_the_bin():
-    """In a funnel-flow cone the bin's bottom is (D/2)/tan θ_w above the apex (1.02 m for D = 1.2 m, 30.5°), where
-    Janssen's peak acts: not at height 0."""
+def test_the_funnel_flow_peak_is_the_larger_of_the_hopper_filling_load_and_janssen():
+    """In funnel flow the hopper's passive stresses do not develop, but its wall carries the filling load (EN 1991-4's
+    F_f on the slice, hopper.stress.walls.filling_loads_checked): the peak is the larger of that and Janssen's bin
+    pressure, with its height above the apex. Here (φ = 40°, φ_w = 20°, a 30.5° cone under a 1.2 m bin) F_f ≈ 0.89
+    far exceeds Janssen's K = 0.36, so the hopper governs, below the transition at (D/2)/tan θ = 1.02 m."""
+    from hopper.stress.walls import filling_loads_checked
+
     data = {"material": {"phi": 40.0, "phi_w": 20.0, "bulk_density": 1500.0},
             "hopper": {"geometry": "cone", "half_angle": 30.5, "outlet": 0.1, "bin_width": 1.2, "bin_height": 1.0}}
     d = run_design(scene_from_dict(data))
     assert d.steps["flow_pattern"].flow_pattern == "funnel"
     peak = d.steps["wall_loads"].peak
-    assert peak.height == pytest.approx(0.6 / math.tan(math.radians(30.5)))
+    f = filling_loads_checked(40.0, 20.0, 30.5, "cone", 0.1, 1.2, 1.0, 1500.0, rows=101)
+    hopper, bin_ = f.hopper_wall_normal_pa / 1e3, f.bin_wall_normal_pa / 1e3
+    assert hopper.max() > bin_.max()
+    assert (peak.stress, peak.region, peak.model) == (pytest.approx(hopper.max()), "hopper", "filling (EN 1991-4)")
+    assert f.heights_m[0] <= peak.height < 0.6 / math.tan(math.radians(30.5))
     assert peak.datum == "the hopper's virtual apex"
 
 
@@ -419,8 +427,8 @@ def test_no_discharge_rate_and_no_trusted_regime_where_nothing_can_discharge(cha
 
 def test_the_steps_echo_the_flow_pattern_they_assume_also_when_it_is_not_asked():
     """A funnel-flow cone with analysis.flow_pattern = false: the discharge and the wall loads still take funnel
-    flow's models (Beverloo alone, Janssen), derived by the flow-pattern model and echoed with where it came from,
-    never an assumed mass flow."""
+    flow's models (Beverloo alone, the filling load), derived by the flow-pattern model and echoed with where it came
+    from, never an assumed mass flow."""
     data = {"material": {"phi": 40.0, "phi_w": 20.0, "bulk_density": 1500.0, "particle_diameter": 0.002},
             "hopper": {"geometry": "cone", "half_angle": 35.0, "outlet": 0.1, "bin_width": 1.0, "bin_height": 1.0},
             "analysis": {"flow_pattern": False}}
@@ -430,7 +438,7 @@ def test_the_steps_echo_the_flow_pattern_they_assume_also_when_it_is_not_asked()
         assumed = d.steps[name].assumed
         assert assumed.flow_pattern == "funnel" and "analysis.flow_pattern = false" in assumed.source
     assert [x.model for x in d.steps["discharge"].results] == ["beverloo"]
-    assert d.steps["wall_loads"].model.startswith("Janssen")
+    assert d.steps["wall_loads"].model.startswith("EN 1991-4 filling load")
 
 
 def test_the_summary_says_funnel_flow_inside_the_existence_limit_is_despite_it():

@@ -8,7 +8,7 @@ from hopper.stress.walls import WallLoads
 
 def wall_stress_figure(loads: WallLoads) -> Figure:
     """Figure of sigma_n (kPa, x) against height above the apex (m, y): hopper by the radial field and by the slice
-    method, bin by Janssen, the switch stress marked at the transition."""
+    method (discharge) and in filling (EN 1991-4's F_f), bin by Janssen, the switch stress marked at the transition."""
     fig, ax = single_axes(6.4, 6.0)
     region = np.asarray(loads.region)
     hopper, bin_ = region == "hopper", region == "bin"
@@ -21,6 +21,9 @@ def wall_stress_figure(loads: WallLoads) -> Figure:
     ax.plot(loads.radial_slice_wall_normal_kpa[hopper], y[hopper], color="C4", linestyle="-.",
             label=f"hopper, slice method, radial-field F = {loads.radial_slice.wall_ratio:.3g} (n = "
                   f"{loads.radial_slice.exponent:.3g}) + Janssen surcharge")
+    ax.plot(loads.filling_wall_normal_kpa[hopper], y[hopper], color="C5", linestyle=":",
+            label=f"hopper, filling, EN 1991-4 F_f = {loads.filling_slice.wall_ratio:.3g} (n = "
+                  f"{loads.filling_slice.exponent:.3g}) + Janssen surcharge")
     ax.plot(loads.wall_normal_kpa[bin_], y[bin_], color="C2",
             label=f"bin, Janssen (K = {loads.janssen.lateral_ratio:.3g})")
     ax.axhline(loads.transition_height_m, color="0.6", linewidth=0.8, linestyle=":")

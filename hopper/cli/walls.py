@@ -49,6 +49,9 @@ def _table(loads) -> str:
         f"slice method: passive F = {loads.passive_slice.wall_ratio:.6g} (n = {loads.passive_slice.exponent:.6g}); "
         f"radial-field F = {loads.radial_slice.wall_ratio:.6g} (n = {loads.radial_slice.exponent:.6g}, "
         f"distribution factor {loads.distribution_factor:.4g})",
+        f"filling (EN 1991-4, slice): F_f = {loads.filling_slice.wall_ratio:.6g} (n = "
+        f"{loads.filling_slice.exponent:.6g}, μ_heff = {loads.filling_slice.wall_friction:.4g}, "
+        + ("steep hopper)" if loads.steep else "shallow hopper: wall friction partly mobilised)"),
         f"bin (Janssen): K = {loads.janssen.lateral_ratio:.4g} ({k_name}), "
         + (f"z0 = {d['characteristic_depth']:.4g} m, p_h(deep) = {d['janssen_asymptote']:.4g} kPa"
            if d["janssen_asymptote"] is not None else d["janssen_asymptote_reason"]),
@@ -56,13 +59,15 @@ def _table(loads) -> str:
         "heights above the virtual apex; stresses in kPa; tau_w = tan(phi_w) sigma_n; "
         "bin rows: Janssen in every column",
         f"{'height_m':>9} {'region':>6} {'sigma_n':>9} {'tau_w':>9} {'slice_sigma_n':>14} {'slice_tau_w':>12} "
-        f"{'radial_slice_sigma_n':>21}",
-        f"{'':>9} {'':>6} {'(radial field)':>19} {'(slice, passive F)':>27} {'(slice, radial F)':>21}",
+        f"{'radial_slice_sigma_n':>21} {'filling_sigma_n':>16}",
+        f"{'':>9} {'':>6} {'(radial field)':>19} {'(slice, passive F)':>27} {'(slice, radial F)':>21} "
+        f"{'(slice, F_f)':>16}",
     ]
     for row in zip(loads.heights_m, loads.region, loads.wall_normal_kpa, loads.wall_shear_kpa,
-                   loads.slice_wall_normal_kpa, loads.slice_wall_shear_kpa, loads.radial_slice_wall_normal_kpa):
+                   loads.slice_wall_normal_kpa, loads.slice_wall_shear_kpa, loads.radial_slice_wall_normal_kpa,
+                   loads.filling_wall_normal_kpa):
         lines.append(f"{row[0]:9.4f} {row[1]:>6} {row[2]:9.4f} {row[3]:9.4f} {row[4]:14.4f} {row[5]:12.4f} "
-                     f"{row[6]:21.4f}")
+                     f"{row[6]:21.4f} {row[7]:16.4f}")
     lines += [
         "",
         f"switch stress at the transition (h = {loads.transition_height_m:.4g} m above the apex): "
@@ -70,6 +75,7 @@ def _table(loads) -> str:
         f"with the radial-field F: {loads.switch_stress_radial_kpa:.4g} kPa; bin wall pressure there "
         f"{loads.bin_wall_normal_at_transition_kpa:.4g} kPa",
         f"method: {d['method']}; --json gives every method's source and caveats",
+        *(f"caveat: {c}" for c in loads.caveats),
     ]
     return "\n".join(lines)
 
@@ -79,7 +85,8 @@ def _table(loads) -> str:
 @opt.rows(11, "heights per region (hopper, bin)")
 @opt.JSON
 def walls(as_json: bool, **options) -> None:
-    """Wall normal and shear stress (kPa) along a hopper and its bin, and the switch stress at the transition."""
+    """Wall normal and shear stress (kPa) along a hopper and its bin, in discharge (radial field, slice method) and
+    filling (EN 1991-4's F_f), and the switch stress at the transition."""
     loads = _loads(**options)
     emit(loads.to_dict(), as_json, _table(loads))
 

@@ -60,6 +60,40 @@ def passive_wall_ratio_checked(phi: float, phi_w: float, half_angle: float) -> f
     return (1.0 + sin_phi * math.cos(eps)) / (1.0 - sin_phi * math.cos(2.0 * alpha + eps))
 
 
+FILLING_B = 0.2
+"""EN 1991-4's empirical b of the filling hopper pressure ratio F_f (§6.3.2 as coded in GitHub
+keipalahniuk/silo-calcs, sample/silo_calcs.py, and sthanhe/engMan, @Silo/Silo.m; docs/reference.md §6.4 [C])."""
+
+
+def filling_wall_ratio(wall_friction: float, half_angle: float) -> float:
+    """EN 1991-4's filling hopper pressure ratio F_f = sigma_n / sigma_v = 1 - b / (1 + tan(alpha) / mu_heff), b = 0.2
+    (FILLING_B, docs/reference.md §6.4 [C]); 1 on a frictionless wall (mu_heff = 0). wall_friction: mu_heff, the
+    wall friction the filling mobilises (effective_wall_friction); half_angle alpha in degrees. Dimensionless.
+
+    With the slice equation's n = k [F (1 + mu cot alpha) - 1] it gives n = k (1 - b) mu cot alpha, EN's filling
+    exponent (its shallow-hopper form, eq. 6.28 as coded in silo-calcs) for cones and wedges alike [D]."""
+    if wall_friction == 0.0:
+        return 1.0
+    return 1.0 - FILLING_B / (1.0 + math.tan(math.radians(half_angle)) / wall_friction)
+
+
+def steep_hopper(phi_w: float, half_angle: float, lateral_ratio: float) -> bool:
+    """EN 1991-4's steep-hopper test tan(alpha) < (1 - K) / (2 mu), mu = tan(phi_w) (docs/reference.md §6.4 [C]):
+    a steep hopper's wall friction is fully mobilised; a shallow one's is not (effective_wall_friction). Angles in
+    degrees, K the bin's lateral pressure ratio."""
+    mu = math.tan(math.radians(phi_w))
+    return math.tan(math.radians(half_angle)) * 2.0 * mu < 1.0 - lateral_ratio
+
+
+def effective_wall_friction(phi_w: float, half_angle: float, lateral_ratio: float) -> float:
+    """EN 1991-4's mu_heff: tan(phi_w) in a steep hopper (steep_hopper); (1 - K) / (2 tan(alpha)) in a shallow one,
+    where the wall friction is only partly mobilised (eq. 6.26 as coded in silo-calcs; docs/reference.md §6.4 [C]),
+    never below 0 (a user's K ≥ 1, outside the standard's range). Angles in degrees; dimensionless."""
+    if steep_hopper(phi_w, half_angle, lateral_ratio):
+        return math.tan(math.radians(phi_w))
+    return max(0.0, (1.0 - lateral_ratio) / (2.0 * math.tan(math.radians(half_angle))))
+
+
 def radial_mean_vertical_coefficient(wall_normal: float, phi_w: float, half_angle: float, geometry: str) -> float:
     """c = sigma_v,mean / (rho_b g y) of a radial stress field with wall coefficient N_w (module docstring [D]).
 

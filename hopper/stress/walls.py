@@ -13,6 +13,10 @@ Models (each named in the result's `methods`, with its equation, source and cave
   vertical stress at the transition as the surcharge (`hopper.stress.slice`);
 * hopper, slice method with the radial field's own ratio F_radial = sigma_n / sigma_v,mean (derived in
   `hopper.stress.slice` [D]): the radial field far below the transition, plus the surcharge;
+* hopper, filling: the slice method with EN 1991-4's filling ratio F_f and its effective wall friction mu_heff
+  (docs/reference.md §6.4 [C], `hopper.stress.slice.filling_wall_ratio`): the load of the filled, not yet flowing
+  hopper, which governs near the outlet where the discharge (passive) profile is lower; in a shallow hopper (EN's
+  test) the load of discharge too;
 * bin, Janssen (`hopper.stress.janssen`), lateral ratio K from Jaky unless given;
 * switch stress = F x Janssen's sigma_v at the transition (the passive wall stress just below the transition, where
   the passive slice solution starts); the same with F_radial is reported beside it as switch_stress_radial_kpa.
@@ -20,7 +24,7 @@ Models (each named in the result's `methods`, with its equation, source and cave
 Stresses are reported in kPa, lengths in m, angles in degrees.
 """
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -28,7 +32,8 @@ from numpy.typing import ArrayLike, NDArray
 from hopper.errors import InvalidInput
 from hopper.stress.janssen import GRAVITY, JAKY_SOURCE, JanssenBin, jaky_lateral_ratio
 from hopper.stress.radial import solve_radial_field_checked
-from hopper.stress.slice import HopperSlice, passive_wall_ratio_checked, radial_wall_ratio
+from hopper.stress.slice import (HopperSlice, effective_wall_friction, filling_wall_ratio, passive_wall_ratio_checked,
+                                 radial_wall_ratio, steep_hopper)
 from hopper.validation import (MAX_ROWS, bulk_density, count, finite, friction_pair, geometry as check_geometry,
                                half_angle as half_angle_check, in_open_range, length)
 
@@ -61,6 +66,16 @@ METHODS = {
         "caveats": "assumes the radial field's cross-section distribution of stress holds up to the transition, "
                    "where the bin's (Janssen, active) state meets the hopper and it is least likely",
     },
+    "hopper_filling": {
+        "equation": "the slice equation with F_f = 1 - b/(1 + tan(alpha)/mu_heff), b = 0.2, so n = k (1 - b) mu_heff "
+                    "cot(alpha); mu_heff = tan(phi_w) in a steep hopper (tan(alpha) < (1 - K)/(2 tan(phi_w))), "
+                    "(1 - K)/(2 tan(alpha)) in a shallow one; sigma_v(y_t) = Janssen sigma_v; tau_w = mu_heff sigma_n",
+        "source": "EN 1991-4:2006 §6.3.2 (filling) and eq. 6.26 (shallow mu_heff) as coded in GitHub "
+                  "keipalahniuk/silo-calcs and sthanhe/engMan, docs/reference.md §6.4 [C]",
+        "caveats": "b = 0.2 is the standard's empirical constant; no bottom-load magnifier (C_b = 1); the bin's K "
+                   "sets the steep-hopper test; for wedges the slice form n = k (1 - b) mu_heff cot(alpha) with k = 1 "
+                   "(EN's shallow-hopper form with S = 1)",
+    },
     "bin_janssen": {
         "equation": "sigma_v = rho_b g z0 (1 - exp(-z/z0)), z0 = A/(K mu U), p_h = K sigma_v, tau_w = mu p_h; "
                     "A/U = D/4 (circular), B/2 (plane)",
@@ -82,7 +97,8 @@ METHODS = {
 }
 
 SWITCH_METHOD = ("switch: passive wall ratio F (docs/reference.md §6.2 [D]) × Janssen σ_v at the transition; hopper "
-                 "wall: radial stress field (docs/reference.md §2.4 [D]) and slice method (docs/reference.md §5 [D]); bin: Janssen")
+                 "wall: radial stress field (docs/reference.md §2.4 [D]) and slice method (docs/reference.md §5 [D]) in discharge, "
+                 "the slice method with EN 1991-4's F_f in filling (docs/reference.md §6.4 [C]); bin: Janssen")
 
 
 def radial_wall_stress_pa(wall_normal: float, density_kg_m3: float, half_angle: float,
@@ -104,7 +120,9 @@ class WallLoads:
     rows (transition to top), so the transition height appears twice, once per region (the stress jumps there).
     Each profile is the named hopper model in the hopper rows and Janssen in the bin rows:
     wall_normal_kpa / wall_shear_kpa: radial field; slice_*: slice method with the passive F;
-    radial_slice_*: slice method with the radial field's F_radial.
+    radial_slice_*: slice method with the radial field's F_radial; filling_*: the slice method with EN 1991-4's
+    filling ratio F_f. steep: EN 1991-4's steep-hopper test; caveats: what the discharge profiles assume that this
+    hopper may not give (a shallow hopper, a wedge beyond Jenike's plane-flow line).
     """
 
     geometry: str
@@ -120,6 +138,9 @@ class WallLoads:
     janssen: JanssenBin
     passive_slice: HopperSlice
     radial_slice: HopperSlice
+    filling_slice: HopperSlice
+    steep: bool
+    caveats: tuple[str, ...]
     heights_m: NDArray[np.float64]
     region: tuple[str, ...]
     wall_normal_kpa: NDArray[np.float64]
@@ -128,6 +149,8 @@ class WallLoads:
     slice_wall_shear_kpa: NDArray[np.float64]
     radial_slice_wall_normal_kpa: NDArray[np.float64]
     radial_slice_wall_shear_kpa: NDArray[np.float64]
+    filling_wall_normal_kpa: NDArray[np.float64]
+    filling_wall_shear_kpa: NDArray[np.float64]
 
     @property
     def outlet_height_m(self) -> float:
@@ -204,6 +227,8 @@ class WallLoads:
             "slice_wall_shear_stress": self.slice_wall_shear_kpa,
             "radial_slice_wall_normal_stress": self.radial_slice_wall_normal_kpa,
             "radial_slice_wall_shear_stress": self.radial_slice_wall_shear_kpa,
+            "filling_wall_normal_stress": self.filling_wall_normal_kpa,
+            "filling_wall_shear_stress": self.filling_wall_shear_kpa,
             "switch_stress": self.switch_stress_kpa,
             "switch_stress_radial": self.switch_stress_radial_kpa,
             "bin_wall_normal_at_transition": self.bin_wall_normal_at_transition_kpa,
@@ -216,6 +241,11 @@ class WallLoads:
             "radial_wall_ratio": self.radial_slice.wall_ratio,
             "radial_slice_exponent": self.radial_slice.exponent,
             "distribution_factor": self.distribution_factor,
+            "filling_wall_ratio": self.filling_slice.wall_ratio,
+            "filling_slice_exponent": self.filling_slice.exponent,
+            "effective_wall_friction": self.filling_slice.wall_friction,
+            "steep_hopper": self.steep,
+            "caveats": list(self.caveats),
             "lateral_ratio": self.janssen.lateral_ratio,
             "lateral_ratio_source": self.janssen.lateral_ratio_source,
             **self._janssen_depth(),
@@ -267,44 +297,105 @@ def wall_loads_checked(phi: float, phi_w: float, half_angle: float, geometry: st
                        lateral_ratio: float | None = None) -> WallLoads:
     """`wall_loads` of inputs already checked as it checks them (a hopper.scene.DesignScene's values, read within
     the same ranges of hopper.validation): no check is repeated on the design's path."""
-    if lateral_ratio is None:
-        lateral_ratio, k_source = jaky_lateral_ratio(phi), JAKY_SOURCE
-    else:
-        k_source = "given by the user"
-
     field = solve_radial_field_checked(phi, phi_w, half_angle, geometry=geometry, rtol=1e-10)
     wall_normal = finite("wall_normal", field.wall_normal)
-    tan_alpha = math.tan(math.radians(half_angle))
-    y_transition = 0.5 * bin_width_m / tan_alpha
-    y_hopper = np.linspace(0.5 * outlet_m / tan_alpha, y_transition, rows)
-    depth = np.linspace(bin_height_m, 0.0, rows)
-
-    janssen = JanssenBin(BIN_SECTION[geometry], bin_width_m, density_kg_m3, lateral_ratio,
-                         math.tan(math.radians(phi_w)), k_source)
-    surcharge = float(janssen.vertical_stress_pa(bin_height_m))
+    filled = filling_loads_checked(phi, phi_w, half_angle, geometry, outlet_m, bin_width_m, bin_height_m,
+                                   density_kg_m3, rows, lateral_ratio)
+    janssen, y_hopper, y_transition = filled.janssen, filled.heights_m, filled.filling_slice.transition_height_m
 
     def hopper_slice(wall_ratio: float) -> HopperSlice:
-        return HopperSlice(geometry, half_angle, phi_w, wall_ratio, density_kg_m3, y_transition, surcharge)
+        return replace(filled.filling_slice, phi_w=phi_w, wall_ratio=wall_ratio)
 
     passive = hopper_slice(passive_wall_ratio_checked(phi, phi_w, half_angle))
     radial_slice = hopper_slice(radial_wall_ratio(wall_normal, phi_w, half_angle, geometry))
-    bin_normal = janssen.wall_normal_pa(depth)
+    bin_normal = filled.bin_wall_normal_pa
 
-    def wall(hopper_normal_pa: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """(sigma_n, tau_w) in kPa along the whole wall: the hopper model's, then Janssen's; tau_w = mu sigma_n."""
+    def wall(hopper_normal_pa: NDArray[np.float64],
+             mu: float = janssen.wall_friction) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """(sigma_n, tau_w) in kPa along the whole wall: the hopper model's (tau_w = mu sigma_n), then Janssen's."""
         normal = np.concatenate([hopper_normal_pa, bin_normal]) / 1e3
-        return normal, janssen.wall_friction * normal
+        shear = np.concatenate([mu * hopper_normal_pa, janssen.wall_friction * bin_normal]) / 1e3
+        return normal, shear
 
     radial_n, radial_t = wall(radial_wall_stress_pa(wall_normal, density_kg_m3, half_angle, y_hopper))
     slice_n, slice_t = wall(passive.wall_normal_pa(y_hopper))
     hybrid_n, hybrid_t = wall(radial_slice.wall_normal_pa(y_hopper))
+    filling_n, filling_t = wall(filled.hopper_wall_normal_pa, filled.filling_slice.wall_friction)
     return WallLoads(
         geometry=geometry, phi=phi, phi_w=phi_w, half_angle=half_angle, outlet_m=outlet_m,
         bin_width_m=bin_width_m, bin_height_m=bin_height_m, density_kg_m3=density_kg_m3,
         wall_normal_coefficient=wall_normal, wall_shear_coefficient=field.wall_shear,
-        janssen=janssen, passive_slice=passive, radial_slice=radial_slice,
-        heights_m=np.concatenate([y_hopper, y_transition + bin_height_m - depth]),
+        janssen=janssen, passive_slice=passive, radial_slice=radial_slice, filling_slice=filled.filling_slice,
+        steep=filled.steep, caveats=discharge_caveats(phi, phi_w, half_angle, geometry, filled.steep),
+        heights_m=np.concatenate([y_hopper, y_transition + bin_height_m - filled.bin_depths_m]),
         region=("hopper",) * rows + ("bin",) * rows,
         wall_normal_kpa=radial_n, wall_shear_kpa=radial_t, slice_wall_normal_kpa=slice_n, slice_wall_shear_kpa=slice_t,
         radial_slice_wall_normal_kpa=hybrid_n, radial_slice_wall_shear_kpa=hybrid_t,
+        filling_wall_normal_kpa=filling_n, filling_wall_shear_kpa=filling_t,
     )
+
+
+@dataclass(frozen=True)
+class FillingLoads:
+    """The filling load of a hopper and its bin, which needs no radial field (funnel flow has none): Janssen's bin,
+    the slice method with EN 1991-4's F_f below it (hopper.stress.slice.filling_wall_ratio), `rows` heights (m)
+    above the apex from the outlet to the transition and `rows` bin depths (m) from the bin's bottom to its top,
+    the wall normal stress (Pa) at each, and EN's steep-hopper test."""
+
+    janssen: JanssenBin
+    filling_slice: HopperSlice
+    steep: bool
+    heights_m: NDArray[np.float64]
+    bin_depths_m: NDArray[np.float64]
+
+    @property
+    def hopper_wall_normal_pa(self) -> NDArray[np.float64]:
+        """sigma_n = F_f sigma_v along the hopper (Pa)."""
+        return self.filling_slice.wall_normal_pa(self.heights_m)
+
+    @property
+    def bin_wall_normal_pa(self) -> NDArray[np.float64]:
+        """Janssen's K sigma_v along the bin (Pa)."""
+        return self.janssen.wall_normal_pa(self.bin_depths_m)
+
+
+def filling_loads_checked(phi: float, phi_w: float, half_angle: float, geometry: str, outlet_m: float,
+                          bin_width_m: float, bin_height_m: float, density_kg_m3: float, rows: int = 11,
+                          lateral_ratio: float | None = None) -> FillingLoads:
+    """The filling loads (FillingLoads) of inputs checked as `wall_loads` checks them; K Jaky's 1 - sin(phi) unless
+    given. Angles in degrees, lengths in m, density in kg/m³."""
+    if lateral_ratio is None:
+        lateral_ratio, k_source = jaky_lateral_ratio(phi), JAKY_SOURCE
+    else:
+        k_source = "given by the user"
+    tan_alpha = math.tan(math.radians(half_angle))
+    y_transition = 0.5 * bin_width_m / tan_alpha
+    janssen = JanssenBin(BIN_SECTION[geometry], bin_width_m, density_kg_m3, lateral_ratio,
+                         math.tan(math.radians(phi_w)), k_source)
+    mu_heff = effective_wall_friction(phi_w, half_angle, lateral_ratio)
+    filling = HopperSlice(geometry, half_angle, math.degrees(math.atan(mu_heff)),
+                          filling_wall_ratio(mu_heff, half_angle), density_kg_m3, y_transition,
+                          float(janssen.vertical_stress_pa(bin_height_m)))
+    return FillingLoads(janssen, filling, steep_hopper(phi_w, half_angle, lateral_ratio),
+                        np.linspace(0.5 * outlet_m / tan_alpha, y_transition, rows),
+                        np.linspace(bin_height_m, 0.0, rows))
+
+
+def discharge_caveats(phi: float, phi_w: float, half_angle: float, geometry: str, steep: bool) -> tuple[str, ...]:
+    """What the discharge (passive and radial-field) profiles assume that this hopper may not give: a flowing wall.
+    A shallow hopper by EN 1991-4's test; a wedge beyond, or within the error of, Jenike's plane-flow line (its
+    radial field exists beyond it, docs/reference.md §3.3; hopper.outlet.design.plane_flow_check)."""
+    from hopper.errors import NoRadialField
+    from hopper.outlet.design import plane_flow_check
+
+    caveats = []
+    if not steep:
+        caveats.append("a shallow hopper by EN 1991-4's test tan(half-angle) ≥ (1 − K)/(2 tan φ_w): the wall "
+                       "friction is only partly mobilised and the standard takes the filling load for discharge "
+                       "too; the discharge profiles assume a wall the material slides along")
+    if geometry == "wedge":
+        try:
+            caveats.extend(plane_flow_check(phi, phi_w, half_angle))
+        except NoRadialField as exc:
+            caveats.append(f"{exc}: the discharge profiles assume mass flow; the filling profile still applies")
+    return tuple(caveats)

@@ -20,9 +20,21 @@ def test_default_table_shows_heights_stresses_and_the_switch_stress():
     assert "height_m" in out and "sigma_n" in out and "tau_w" in out and "kPa" in out
     assert "switch stress" in out and "N_w" in out and "Jaky" in out
     rows = [line.split() for line in out.splitlines()]
-    rows = [r for r in rows if len(r) == 7 and r[1] in ("hopper", "bin")]
+    rows = [r for r in rows if len(r) == 8 and r[1] in ("hopper", "bin")]
     assert [r[1] for r in rows] == ["hopper"] * 11 + ["bin"] * 11
     assert float(rows[-1][2]) == 0.0  # Janssen: no pressure at the free surface
+    assert all(r[2] == r[7] for r in rows[11:])  # the bin is Janssen's in every column, the filling one too
+    assert "F_f" in out and "steep hopper" in out and "caveat: " not in out  # the default 20° cone is steep
+
+
+def test_a_wedge_beyond_the_plane_flow_line_is_answered_with_its_caveat():
+    """The wedge's radial field exists far beyond Jenike's plane-flow line, so the discharge profiles would pass for a
+    mass-flow hopper's: the table says the hopper discharges in funnel flow there and that the filling load holds."""
+    result = _run("walls", "--geometry", "wedge", "--half-angle", "60", "--phi", "30", "--phi-w", "20")
+    assert result.exit_code == 0, result.output
+    caveats = [line for line in result.stdout.splitlines() if line.startswith("caveat: ")]
+    assert any("plane-flow" in c and "funnel flow" in c for c in caveats)
+    assert any("shallow hopper" in c for c in caveats)
 
 
 def test_a_frictionless_wall_has_no_janssen_asymptote_and_says_so():

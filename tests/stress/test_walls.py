@@ -10,8 +10,8 @@ from scipy.optimize import brentq
 from hopper.errors import InvalidInput, NoRadialField
 from hopper.stress.janssen import GRAVITY, JAKY_SOURCE, JanssenBin, jaky_lateral_ratio
 from hopper.stress.radial import solve_radial_field
-from hopper.stress.slice import (HopperSlice, passive_wall_ratio, radial_mean_vertical_coefficient,
-                                 radial_wall_ratio)
+from hopper.stress.slice import (FILLING_B, HopperSlice, effective_wall_friction, filling_wall_ratio,
+                                 passive_wall_ratio, radial_mean_vertical_coefficient, radial_wall_ratio, steep_hopper)
 from hopper.stress.walls import outlet_from_hopper_height, radial_wall_stress_pa, wall_loads
 
 RHO = 1520.0  # kg/m³, the CLI's default (glass beads)
@@ -292,3 +292,62 @@ def test_valid_inputs_give_finite_positive_stresses(phi, phi_w_frac, half_angle,
     assert np.all(np.delete(loads.wall_normal_kpa, top) > 0) and np.all(np.delete(loads.slice_wall_normal_kpa, top) > 0)
     # F > K = 1 − sin φ for every φ_w < φ: F ≥ (1 + S cos ε)/(1 + S) and cos ε > −S since ε < 90° + φ [D]
     assert loads.switch_stress_kpa > loads.bin_wall_normal_at_transition_kpa
+
+
+def test_filling_ratio_closed_form_and_limits():
+    """EN 1991-4's F_f = 1 − b/(1 + tan α/μ_heff), b = 0.2: 1 on a frictionless wall, 1 − b as the wall steepens to
+    the vertical (tan α/μ → 0), and the typical cone (α = 20°, μ = tan 20°) at 1 − 0.2/2 = 0.9."""
+    assert FILLING_B == 0.2
+    assert filling_wall_ratio(0.0, 20.0) == 1.0
+    assert filling_wall_ratio(math.tan(math.radians(20.0)), 20.0) == pytest.approx(0.9, rel=1e-14)
+    assert filling_wall_ratio(0.5, 1e-6) == pytest.approx(1.0 - FILLING_B, abs=1e-6)
+
+
+@pytest.mark.parametrize("geometry", ["cone", "wedge"])
+@pytest.mark.parametrize("half_angle, phi_w", [(10.0, 25.0), (20.0, 20.0), (35.0, 10.0)])
+def test_filling_slice_exponent_is_en_1991_4s_filling_exponent(geometry, half_angle, phi_w):
+    """The slice equation's n = k[F_f(1 + μ cot α) − 1] with EN's F_f is EN's own filling exponent n = k(1 − b) μ cot α
+    (the form keipalahniuk/silo-calcs codes, EN eq. 6.28), an independent expression of the same load."""
+    mu = math.tan(math.radians(phi_w))
+    s = HopperSlice(geometry, half_angle, phi_w, filling_wall_ratio(mu, half_angle), 1500.0, 2.0, 1e4)
+    k = 2 if geometry == "cone" else 1
+    assert s.exponent == pytest.approx(k * (1.0 - FILLING_B) * mu / math.tan(math.radians(half_angle)), rel=1e-12)
+
+
+def test_filling_profile_is_en_1991_4s_steep_hopper_filling_pressure():
+    """The cone's filling profile against EN 1991-4's steep-hopper filling pressure written out here from the standard's
+    closed form (as coded in keipalahniuk/silo-calcs): p_v(x) = γ h/(n − 1)[(x/h) − (x/h)^n] + p_vft (x/h)^n,
+    n = 2(1 − b) μ cot β, p_nf = F_f p_v, p_tf = μ p_nf, p_vft Janssen's vertical stress at the transition (C_b = 1).
+    φ = 30°, φ_w = 20°, β = 20°, D = 2 m, H = 4 m, ρ_b = 1500 kg/m³, 0.3 m outlet: filling governs near the outlet
+    (7.5 kPa against the discharge slice's 4.8) and discharge at the transition (34.1 against 27.9)."""
+    loads = wall_loads(30.0, 20.0, 20.0, "cone", 0.3, 2.0, 4.0, 1500.0)
+    assert loads.steep and loads.caveats == ()
+    mu, beta, k = math.tan(math.radians(20.0)), math.radians(20.0), 1.0 - math.sin(math.radians(30.0))
+    z0 = 0.5 / (k * mu)  # A/(K μ U), A/U = D/4
+    p_vft = 1500.0 * GRAVITY * z0 * (1.0 - math.exp(-4.0 / z0))
+    h = 1.0 / math.tan(beta)
+    n = 2.0 * 0.8 * mu / math.tan(beta)
+    x = loads.heights_m[:11]
+    p_v = 1500.0 * GRAVITY * h / (n - 1.0) * ((x / h) - (x / h) ** n) + p_vft * (x / h) ** n
+    f_f = 1.0 - 0.2 / (1.0 + math.tan(beta) / mu)
+    np.testing.assert_allclose(loads.filling_wall_normal_kpa[:11], f_f * p_v / 1e3, rtol=1e-12)
+    np.testing.assert_allclose(loads.filling_wall_shear_kpa[:11], mu * f_f * p_v / 1e3, rtol=1e-12)
+    assert loads.filling_wall_normal_kpa[0] == pytest.approx(7.52, abs=0.01)
+    assert loads.filling_wall_normal_kpa[0] > loads.slice_wall_normal_kpa[0]
+    assert loads.filling_wall_normal_kpa[10] < loads.slice_wall_normal_kpa[10]
+
+
+def test_a_shallow_hopper_mobilises_part_of_its_wall_friction_continuously():
+    """EN 1991-4's μ_heff = (1 − K)/(2 tan β) beyond the steep-hopper test tan β < (1 − K)/(2μ), tan φ_w within it: the two
+    meet at the test's boundary (no jump in the filling load), and a shallow hopper's is the smaller friction."""
+    phi_w, k = 20.0, 0.5
+    mu = math.tan(math.radians(phi_w))
+    boundary = math.degrees(math.atan((1.0 - k) / (2.0 * mu)))
+    assert steep_hopper(phi_w, boundary - 1e-6, k) and not steep_hopper(phi_w, boundary + 1e-6, k)
+    assert effective_wall_friction(phi_w, boundary - 1e-6, k) == pytest.approx(mu, rel=1e-12)
+    assert effective_wall_friction(phi_w, boundary + 1e-6, k) == pytest.approx(mu, rel=1e-6)
+    assert effective_wall_friction(phi_w, 60.0, k) == pytest.approx(0.5 / (2.0 * math.tan(math.radians(60.0))))
+    assert effective_wall_friction(phi_w, 60.0, 1.2) == 0.0  # a K ≥ 1 mobilises none
+    loads = wall_loads(30.0, phi_w, 60.0, "wedge", 0.3, 2.0, 4.0, 1500.0, lateral_ratio=k)
+    assert not loads.steep and any("shallow hopper" in c for c in loads.caveats)
+    assert loads.filling_slice.wall_friction == pytest.approx(0.5 / (2.0 * math.tan(math.radians(60.0))))
