@@ -155,6 +155,9 @@ def _spread_line(phi: float, phi_w: float, data: dict) -> str:
     spread, why = _criteria_spread(phi, phi_w, data)
     if spread is None:
         return f"  spread of the criteria: none — {why}"
+    if spread[0] == 0.0:
+        return (f"  spread of the criteria: 0°–{spread[1]:.2f}°: the velocity criterion gives mass flow at no "
+                "half-angle, so no half-angle has mass flow by every criterion (hopper design; docs/reference.md §3.6)")
     return (f"  spread of the criteria: {spread[0]:.2f}°–{spread[1]:.2f}°: every criterion gives mass flow below "
             f"{spread[0]:.2f}°, and a half-angle inside the spread has an uncertain flow pattern (hopper design; "
             "docs/reference.md §3.6)")

@@ -87,9 +87,9 @@ def lowest_limit(phi: float, phi_w: float) -> float:
     every criterion gives mass flow. The velocity criterion is searched only below the others' lowest, which is all
     that can lower it: four times cheaper at φ ≥ 30°, where its profile stays positive. NoRadialField where no
     criterion gives a limit; NoMassFlowLimit where every one that answers puts it at or above TOP only (a field up to
-    89.9°: mass flow at every half-angle)."""
+    89.9°: mass flow at every half-angle) and where the velocity profile vanishes at the wall at every half-angle
+    (mass flow at none)."""
     from hopper.errors import NoMassFlowLimit, NoRadialField
-    from hopper.stress.limits import velocity_limit
 
     others = _searchless_criteria(phi, phi_w)
     values = [c.value if c.value is not None else c.at_least for c in others]
@@ -97,13 +97,27 @@ def lowest_limit(phi: float, phi_w: float) -> float:
     if not values:
         raise NoRadialField("no mass-flow criterion gives a limit: " + "; ".join(c.reason for c in others if c.reason))
     lowest = min(values)
-    velocity = _criterion("velocity", lambda: velocity_limit(phi, phi_w, "cone", up_to=lowest))
+    velocity = _velocity_criterion(phi, phi_w, up_to=lowest)
+    if velocity.value == 0.0:
+        raise NoMassFlowLimit(f"{velocity.reason}: mass flow at no half-angle")
     if velocity.value is not None:
         return min(lowest, velocity.value)
     if not any(c.value is not None for c in others):
         raise NoMassFlowLimit(f"every mass-flow criterion that answers puts the limit at or above {lowest:g}° (the "
                               f"conical radial field exists up to {TOP:g}°): mass flow at every half-angle")
     return lowest
+
+
+def _velocity_criterion(phi: float, phi_w: float, up_to: float | None = None,
+                        at_least: float | None = None) -> Criterion:
+    """The velocity criterion (hopper.stress.limits.velocity_limit, searched below `up_to`): a limit of 0°, mass flow
+    at no half-angle, where the profile vanishes at the wall at every half-angle (ψ_w ≥ 135°)."""
+    from hopper.stress.limits import velocity_limit, wall_velocity_vanishes
+
+    stagnant = wall_velocity_vanishes(phi, phi_w)
+    if stagnant is not None:
+        return Criterion("velocity", 0.0, stagnant)
+    return _criterion("velocity", lambda: velocity_limit(phi, phi_w, "cone", up_to=up_to), at_least)
 
 
 def _criterion(name: str, compute, at_least: float | None = None) -> Criterion:
@@ -121,12 +135,10 @@ def _criterion(name: str, compute, at_least: float | None = None) -> Criterion:
 
 def mass_flow_criteria(phi: float, phi_w: float, dem_transition: float | None = None) -> MassFlowCriteria:
     """Every criterion's limit for a cone (deg in, deg out), with the DEM's transition if one was measured."""
-    from hopper.stress.limits import velocity_limit
-
     existence, arnold_mclean, chart = _searchless_criteria(phi, phi_w)
     top = existence.value if existence.value is not None else existence.at_least
     criteria = (existence,
-                _criterion("velocity", lambda: velocity_limit(phi, phi_w, "cone"), top),
+                _velocity_criterion(phi, phi_w, at_least=top),
                 arnold_mclean, chart,
                 Criterion("dem", dem_transition, None if dem_transition is not None else
                           "no DEM cross-check of this material was given"))

@@ -291,6 +291,17 @@ def _bracket_limit(exists, phi: float, phi_w: float, geometry: str) -> tuple[flo
 VELOCITY_HOLE_SEARCH = math.degrees(_SCAN_STEP)
 
 
+def wall_velocity_vanishes(phi: float, phi_w: float) -> str | None:
+    """Why the radial velocity profile vanishes at the wall at every half-angle, ψ_w = 90° + β_w ≥ 135°
+    (docs/reference.md §2.5; φ, φ_w in degrees), so that no half-angle gives mass flow by the velocity criterion; None
+    where ψ_w < 135°."""
+    psi_wall = 90.0 + math.degrees(wall_beta(math.radians(phi), math.radians(phi_w)))
+    if psi_wall < VELOCITY_POLE_DEG:
+        return None
+    return (f"the radial velocity profile vanishes at the wall at every half-angle: ψ_w = 90° + β_w = {psi_wall:.2f}° "
+            f"≥ {VELOCITY_POLE_DEG:g}° (φ = {phi:g}°, φ_w = {phi_w:g}°)")
+
+
 def velocity_limit(phi: float, phi_w: float, geometry: str = "cone", tol: float = 0.005,
                    up_to: float | None = None) -> float | None:
     """The smallest half-angle (deg, to ±tol) at which the radial field's velocity profile f(θ) vanishes inside the
@@ -312,10 +323,9 @@ def velocity_limit(phi: float, phi_w: float, geometry: str = "cone", tol: float 
     """
     phi, phi_w = friction_pair(phi, phi_w)
     tol = in_open_range("tol", tol, 1e-4, 1.0, "°")
-    psi_wall = 90.0 + math.degrees(wall_beta(math.radians(phi), math.radians(phi_w)))
-    if psi_wall >= VELOCITY_POLE_DEG:
-        raise NoMassFlowLimit(f"the radial velocity profile vanishes at the wall at every half-angle: ψ_w = 90° + β_w "
-                              f"= {psi_wall:.2f}° ≥ {VELOCITY_POLE_DEG:g}° (φ = {phi:g}°, φ_w = {phi_w:g}°)")
+    stagnant = wall_velocity_vanishes(phi, phi_w)
+    if stagnant is not None:
+        raise NoMassFlowLimit(stagnant)
     top = existence_limit(phi, phi_w, geometry)
     hi = (top if top is not None else 89.9) - 0.01
     if up_to is not None:

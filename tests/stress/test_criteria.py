@@ -1,5 +1,7 @@
 """The mass-flow criteria side by side (hopper/stress/criteria.py): where they agree, where they spread, and what
 the spread means for a verdict (docs/reference.md §3.6)."""
+import math
+
 import pytest
 
 from hopper.errors import NoRadialField
@@ -88,3 +90,20 @@ def test_a_limit_known_only_as_a_bound_is_no_limit():
     assert all(x.value is None for x in c.criteria)
     with pytest.raises(NoMassFlowLimit, match="at or above 89.9"):
         lowest_limit(18.0, 6.0)
+
+
+@pytest.mark.parametrize("phi, phi_w", [(40.0, 35.0), (45.0, 37.0), (50.0, 39.0)])
+def test_a_wall_where_the_velocity_vanishes_at_every_half_angle_gives_mass_flow_at_none(phi, phi_w):
+    """ψ_w = 90° + β_w ≥ 135° (docs/reference.md §2.5): f(θ) vanishes at the wall whatever the half-angle, so the velocity
+    criterion gives mass flow at no half-angle (a limit of 0°) and no half-angle has mass flow by every criterion,
+    though the field exists and Arnold–McLean and the chart give a few degrees. hopper design calls such a cone funnel
+    flow at any half-angle (its stagnant wall), so the lowest limit must not be those few degrees."""
+    from hopper.errors import NoMassFlowLimit
+
+    sin_phi = math.sin(math.radians(phi))
+    beta_w = 0.5 * (math.radians(phi_w) + math.asin(math.sin(math.radians(phi_w)) / sin_phi))
+    assert 90.0 + math.degrees(beta_w) >= 135.0
+    c = mass_flow_criteria(phi, phi_w)
+    assert c.values["velocity"] == 0.0 and c.spread[0] == 0.0 and c.values["existence"] > 1.0
+    with pytest.raises(NoMassFlowLimit, match="mass flow at no half-angle"):
+        lowest_limit(phi, phi_w)
