@@ -621,7 +621,7 @@ def _outlet_text(d, outlet: float) -> str:
                 f"outlet {d.min_outlet:.4g} m: the outlet {outlet:g} m "
                 + ("does not arch" if outlet >= d.min_outlet else "ARCHES"))
     if d.rathole_diameter is not None:
-        width = d.rathole_bounds["bin_width"]
+        width = d.rathole_bounds["bin_diameter"]
         return f"critical rathole diameter {d.rathole_diameter:.4g} m (funnel flow)" + (
             f"; wider than the bin's {width:g} m: any rathole that fits in the bin is stable (design it "
             "for mass flow)" if d.rathole_diameter > width else "")

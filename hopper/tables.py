@@ -116,6 +116,11 @@ class Table:
     """Why each empty cell is empty (None beside a value), laid out as values; () when every cell has a value (JSON
     only: CSV holds the values alone)."""
 
+    def __post_init__(self) -> None:
+        # the axes as plain floats, whatever sequence of numbers (numpy's included) they were given as
+        for name in ("rows", "columns"):
+            object.__setattr__(self, name, tuple(validation.finite(name, x) for x in getattr(self, name)))
+
     @property
     def value_unit(self) -> str:
         """The unit of the cells: degrees for limits, dimensionless (\"1\") for coefficients."""
@@ -403,7 +408,7 @@ def flow_factor_table(half_angles, phi_ws, phi: float, geometry: str = "cone") -
     """Jenike's flow factor ff (hopper.outlet.arching, docs/reference.md §12.1) over θ_w (rows) × φ_w (columns) for
     one φ; none where there is no radial field (beyond the mass-flow limit: funnel flow)."""
     from hopper.outlet.arching import flow_factor
-    from hopper.outlet.design import plane_flow_check
+    from hopper.stress.jenike_chart import plane_flow_check
 
     def cell(t, pw):
         if geometry == "wedge":  # beyond Jenike's plane-flow line: funnel flow, as `hopper outlet` finds it

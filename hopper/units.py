@@ -56,7 +56,7 @@ UNITS: dict[str, str | tuple[str, ...]] = {
     "filling_wall_ratio": DIMENSIONLESS, "filling_slice_exponent": DIMENSIONLESS,
     "effective_wall_friction": DIMENSIONLESS, "switch_stress": "kPa", "switch_stress_radial": "kPa",
     "bin_wall_normal_at_transition": "kPa", "transition_vertical_stress": "kPa", "wall_ratio": DIMENSIONLESS,
-    "slice_exponent": DIMENSIONLESS, "slice_wall_normal": DIMENSIONLESS, "radial_wall_ratio": DIMENSIONLESS,
+    "slice_exponent": DIMENSIONLESS, "slice_wall_normal": DIMENSIONLESS, "slice_wall_normal_reason": TEXT, "radial_wall_ratio": DIMENSIONLESS,
     "radial_slice_exponent": DIMENSIONLESS, "distribution_factor": DIMENSIONLESS, "lateral_ratio": DIMENSIONLESS,
     "lateral_ratio_source": TEXT, "characteristic_depth": "m", "janssen_asymptote": "kPa",
     "janssen_asymptote_reason": TEXT, "methods": TEXT,

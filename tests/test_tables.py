@@ -199,3 +199,14 @@ def test_the_markdown_caption_names_the_mark_its_empty_cells_show(make):
     body = [line for line in text.splitlines() if line.startswith("| ") and "---" not in line][1:]
     assert any(f"| {tables.MISSING} " in line + " " for line in body), text
     assert f"{tables.MISSING}: " in text and "none" not in text, text
+
+
+def test_numpy_axes_become_floats_and_the_json_writes():
+    """np.arange axes (numpy ints) made to_json raise TypeError: int64 is not JSON serializable."""
+    import json
+
+    import numpy as np
+
+    t = tables.critical_table(np.arange(30, 45, 5), np.arange(0, 20, 5))
+    assert all(type(x) is float for x in (*t.rows, *t.columns))
+    assert json.loads(t.to_json())["rows"] == [30.0, 35.0, 40.0]

@@ -17,7 +17,7 @@ FF_LEVELS = (1.2, 1.3, 1.4, 1.6, 1.8, 2.0, 2.5, 3.0, 4.0, 6.0, 10.0)
 def _funnel(phi: float, phi_w: float, half_angle: float) -> bool:
     """True where `hopper outlet` finds a wedge in funnel flow (beyond Jenike's plane-flow line or its corner)."""
     from hopper.errors import NoRadialField
-    from hopper.outlet.design import plane_flow_check
+    from hopper.stress.jenike_chart import plane_flow_check
 
     if phi_w >= phi:
         return False
@@ -47,7 +47,7 @@ def _pattern_labels(ax, mass_edge: np.ndarray, funnel_edge: np.ndarray, phi_ws: 
 def design_chart(phi: float, geometry: str, half_angles, phi_ws, design=None) -> Figure:
     """ff contours (solid) over θ_w (x) × φ_w (y) and `design` marked, with the mass-flow boundaries: a cone's radial
     field limit (dashed) and its lowest criterion (dotted, hopper.stress.criteria.lowest_limit), a wedge's Jenike
-    plane-flow line (dashed; no ff where `hopper outlet` finds funnel flow, hopper.outlet.design.plane_flow_check);
+    plane-flow line (dashed; no ff where `hopper outlet` finds funnel flow, hopper.stress.jenike_chart.plane_flow_check);
     the φ_w ≥ φ band shaded."""
     from hopper.charts.boundary import limit_curve
     from hopper.outlet.arching import flow_factor_grid

@@ -19,8 +19,9 @@ BEVERLOO_C_CIRCULAR = 0.58
 "C is rarely significantly different to 0.58 for a circular orifice" (docs/reference.md §4.1)."""
 
 BEVERLOO_C_SLOT = 1.03
-"""Beverloo coefficient for a long slot, C_slot = C_circ·4√2/π. [S] Fowler & Glastonbury as quoted by Mathews & Wu
-(2016) and used by Mathews et al. (2013) Table 3 (docs/reference.md §4.1)."""
+"""Beverloo coefficient for a long slot. [S] Fowler & Glastonbury as quoted by Mathews & Wu (2016) and used by Mathews
+et al. (2013) Table 3 (docs/reference.md §4.1). The published value, close to but not the C_circ·4√2/π = 1.044 that
+the circular 0.58 would give."""
 
 BEVERLOO_K_SPHERES = 1.5
 """Beverloo empty-annulus coefficient k for spheres. [S] Mathews et al. (2013): "k=1.5 for spheres"; Mathews & Wu

@@ -40,6 +40,27 @@ SMALLEST_CHECKED_HALF_ANGLE = 10.0
 of the cross-check start there (docs/crosscheck.md, cone and wedge; DEM results, not experiments)."""
 
 
+PLANE_MASS_FLOW_MODELS = ("mcjs", "johanson")
+"""The models that assume mass flow in a wedge and answer beyond Jenike's plane-flow line, where the radial field
+still exists (docs/reference.md §3.3)."""
+
+
+def plane_flow_caveat(model: str, phi: float, phi_w: float, half_angle: float) -> str | None:
+    """Why a wedge's mass-flow model (PLANE_MASS_FLOW_MODELS) may not describe this hopper: beyond Jenike's plane-flow
+    line (funnel flow by his chart), within its error, or off the chart (hopper.stress.jenike_chart.plane_flow_check);
+    None inside the line or for another model. Angles in degrees."""
+    from hopper.stress.jenike_chart import plane_flow_check
+
+    if model not in PLANE_MASS_FLOW_MODELS:
+        return None
+    try:
+        notes = plane_flow_check(phi, phi_w, half_angle)
+    except NoRadialField as exc:
+        return (f"{model} assumes mass flow, but {exc} (one 3D slot material's DEM sweep found mass flow to 65°, "
+                "docs/crosscheck.md)")
+    return f"{model} assumes mass flow: {notes[0]}" if notes else None
+
+
 def steep_wall_caveat(half_angle: float) -> str | None:
     """Why the rates of a hopper steeper than SMALLEST_CHECKED_HALF_ANGLE are extrapolations, else None.
 
@@ -113,6 +134,8 @@ def dimensionless(
     geometry, phi, phi_w, half_angle = check_inputs(geometry, phi, phi_w, half_angle)
     if outlet is not None:
         outlet = validation.length("outlet", outlet)
+    elif particle_diameter is not None and model != "beverloo":
+        raise InvalidInput("the size term (1 − k d/D) needs the outlet as well as the particle diameter: give outlet (m)")
     return _dimensionless(_model(model), geometry, phi, phi_w, half_angle, outlet,
                           _particle_diameter(particle_diameter), size.annulus_k(annulus_k))
 
@@ -245,6 +268,7 @@ def discharge_checked(model: str, *, geometry: str, phi: float, phi_w: float, ha
     caveats = () if value is None else tuple(c for c in (
         steep_wall_caveat(half_angle),
         correlations.hourglass_limit_caveat(M_OF[geometry], math.radians(phi)) if model == "hourglass" else None,
+        plane_flow_caveat(model, phi, phi_w, half_angle) if geometry == "wedge" else None,
     ) if c)
     return DischargeResult(
         model, geometry, phi, phi_w, half_angle, outlet, density, particle_diameter, g,

@@ -196,7 +196,8 @@ def coefficients_from_dense_field(field, nodes: int = QUADRATURE_NODES) -> Avera
     sigma = field.stress(np.append(t, field.theta_w))
     return average(
         field.m, field.theta_w,
-        sigma["sigma_rr"][:-1], sigma["sigma_tt"][:-1], sigma["sigma_pp"][:-1], float(sigma["sigma_rt"][-1]),
+        sigma["sigma_rr"][:-1], sigma["sigma_tt"][:-1], sigma["sigma_pp"][:-1] if field.m == 1 else 0.0,
+        float(sigma["sigma_rt"][-1]),
         isotropy_velocity(field)(t), nodes,
     )
 

@@ -35,6 +35,7 @@ import math
 from collections.abc import Collection, Sequence
 from dataclasses import asdict, dataclass
 
+from hopper.errors import InvalidInput
 from hopper.flow import MODELS
 
 EVIDENCE_FILE = "data/discharge_evidence.csv"
@@ -48,6 +49,9 @@ HALF_ANGLE_TOLERANCE = 2.5
 RATIO_TOLERANCE = 1.25
 """The factor on D/d within which a sweep covers an outlet (a choice): at D/d = 8 the size term's factor
 (1 − 1.5 d/D)^(5/2) moves from 0.59 to 0.51 (D/d = 6.4) and 0.67 (D/d = 10) across it."""
+
+FLOW_PATTERNS = ("mass", "funnel", "undetermined")
+"""The flow patterns a recommendation is asked for: the theory's verdict (hopper design's), undetermined included."""
 
 MODELS_BY_PATTERN = {"funnel": ("beverloo",)}
 """The models asked in each flow pattern (all of MODELS otherwise): in funnel flow only Beverloo, the flow over a
@@ -266,6 +270,8 @@ def recommend(results: Sequence, flow_pattern: str, uncertain: bool = False,
               evidence: Sequence[EvidenceRow] | None = None) -> Recommendation:
     """The rule of the module docstring over DischargeResults of one hopper (hopper.flow.discharge); only the
     results of the models the read flow pattern asks (`models_for`) count."""
+    if flow_pattern not in FLOW_PATTERNS:
+        raise InvalidInput(f"flow_pattern must be one of {', '.join(FLOW_PATTERNS)}, got {flow_pattern!r}")
     evidence = read_evidence() if evidence is None else tuple(evidence)
     scene = scene_of(results, flow_pattern, uncertain)
     read = evidence_pattern(scene, evidence, {r.model for r in results if r.applies})

@@ -21,7 +21,8 @@ circular outlets (cones, 0–40°) and slots (plane flow, 0–60°) [S, figure].
 
     cone:  H = (130 + θ)/65   (θ in degrees)   [C] Tornado128/hoppers_performance_checking, MassFlow_or_FunnelFlow.py,
                                                 citing Leung et al. (2019), J. Pharm. Sci. 108, 464–475, Eq. 3
-    slot:  H = 1 + θ/200                       [R] recalled as Arnold & McLean's (1976) form
+    slot:  H = 1 + θ/200                       [D] a line through the chart; its attribution to Arnold & McLean
+                                                (1976) is recalled [R] and unverified
 
 both within ±0.02 of the chart (read to ±0.01; tests/outlet/test_arching.py). Beyond the chart's range (a cone
 steeper than 40° from the vertical is rare in mass flow) H is the same line extended, and the result says so.
@@ -43,8 +44,8 @@ SOURCES = {
     "arching_function_cone": "H = (130 + θ)/65: Leung et al. (2019) Eq. 3 as coded in "
                              "Tornado128/hoppers_performance_checking [C]; within 0.02 of Jenike & Leser's curve "
                              "(Schulze Fig. 10.13) [D]",
-    "arching_function_slot": "H = 1 + θ/200: recalled as Arnold & McLean (1976) [R]; within 0.02 of Jenike & Leser's "
-                             "curve (Schulze Fig. 10.13) [D]",
+    "arching_function_slot": "H = 1 + θ/200: a line within 0.02 of Jenike & Leser's curve (Schulze Fig. 10.13) [D]; "
+                             "its attribution to Arnold & McLean (1976) is recalled [R] and unverified",
 }
 
 
@@ -98,11 +99,25 @@ def flow_factor(phi: float, phi_w: float, half_angle: float, geometry: str = "co
     """Jenike's flow factor ff of a mass-flow hopper (degrees in): solves the radial field, then the module's formula.
 
     Raises NoRadialField (with the mass-flow limit it exceeds) where there is no radial field: beyond the mass-flow
-    limit the hopper discharges in funnel flow and the flow factor of mass flow is not defined.
+    limit the hopper discharges in funnel flow and the flow factor of mass flow is not defined. A wedge's field exists
+    beyond Jenike's plane-flow line (docs/reference.md §3.3): there, and within the line's error, the result carries
+    the caveat of hopper.stress.jenike_chart.plane_flow_check (hopper outlet refuses a mass-flow design there).
     """
+    from dataclasses import replace
+
+    from hopper.errors import NoRadialField
+    from hopper.stress.jenike_chart import plane_flow_check
     from hopper.stress.radial import solve_radial_field
 
-    return flow_factor_from_field(solve_radial_field(phi, phi_w, half_angle, geometry, rtol))
+    field = solve_radial_field(phi, phi_w, half_angle, geometry, rtol)
+    result = flow_factor_from_field(field)
+    if field.geometry != "wedge":
+        return result
+    try:
+        plane = plane_flow_check(field.phi, field.phi_w, field.half_angle)
+    except NoRadialField as exc:
+        plane = (str(exc),)
+    return replace(result, caveats=result.caveats + plane)
 
 
 def flow_factor_checked(phi: float, phi_w: float, half_angle: float, geometry: str = "cone",

@@ -40,7 +40,8 @@ from hopper.outlet.arching import SOURCES as ARCHING_SOURCES
 from hopper.outlet.arching import FlowFactor, arching_function, flow_factor_checked
 from hopper.outlet.flowfunction import FlowFunction, WallFriction
 from hopper.stress import brent
-from hopper.validation import FRICTION_ANGLE_RANGE, bulk_density, friction_pair, geometry as check_geometry
+from hopper.stress.jenike_chart import plane_flow_check
+from hopper.validation import FRICTION_ANGLE_RANGE, bulk_density, friction_pair, geometry as check_geometry, gravity
 from hopper.validation import half_angle as check_half_angle, length
 
 FLOW_PATTERNS = ("mass", "funnel")
@@ -190,7 +191,7 @@ def outlet_design(phi: float, wall_friction: WallFriction | float, half_angle: f
     Raises NoRadialField when a mass-flow design is asked for beyond the mass-flow limit (the flow factor of mass flow
     is not defined there: the hopper discharges in funnel flow): a cone's radial-field limit, a wedge's Jenike
     plane-flow line (beyond its error, at the lowest stress's and the critical stress's φ_w, or beyond the line's
-    corner); InvalidInput for bad input.
+    corner); InvalidInput for bad input (g in m/s²).
     """
     geometry = check_geometry(geometry)
     wall = wall_friction if isinstance(wall_friction, WallFriction) else WallFriction(angle=wall_friction)
@@ -199,6 +200,7 @@ def outlet_design(phi: float, wall_friction: WallFriction | float, half_angle: f
         friction_pair(phi, phi_w)
     half_angle = check_half_angle(half_angle)
     density = bulk_density(density)
+    g = gravity(g, "g")
     if flow_pattern not in FLOW_PATTERNS:
         raise InvalidInput(f"flow_pattern must be one of {', '.join(FLOW_PATTERNS)}, got {flow_pattern!r}")
     return outlet_design_checked(phi, wall, half_angle, geometry, flow_function, density, flow_pattern, bin_width,
@@ -259,32 +261,6 @@ def outlet_design_checked(phi: float, wall: WallFriction, half_angle: float, geo
                         caveats=tuple(caveats))
 
 
-def plane_flow_check(phi: float, phi_w: float, half_angle: float) -> tuple[str, ...]:
-    """A wedge's mass-flow check, which its radial field does not give (docs/reference.md §3.3): NoRadialField beyond
-    Jenike's plane-flow boundary line (hopper.stress.jenike_chart) by more than its error (the hopper discharges in
-    funnel flow), a caveat within that error or where the chart does not cover the material, none inside."""
-    from hopper.errors import AboveChartLine, OutsideChart
-    from hopper.stress.jenike_chart import chart_limit
-
-    try:
-        chart = chart_limit(phi, phi_w, "wedge")
-    except AboveChartLine as exc:
-        raise NoRadialField(f"Jenike's plane-flow chart gives mass flow at no half-angle here ({exc}): the flow "
-                            "factor of mass flow does not apply, the hopper discharges in funnel flow") from None
-    except OutsideChart as exc:
-        return (f"whether this wedge discharges in mass flow is not known here: {exc}",)
-    limit, error = chart.critical_half_angle, chart.error
-    pattern, uncertain = chart.pattern_at(half_angle)
-    if uncertain:
-        return (f"the half-angle {half_angle:g}° lies within the error of Jenike's plane-flow mass-flow limit "
-                f"{limit:.1f}° ± {error:.1f}°: the flow pattern is uncertain",)
-    if pattern == "funnel":
-        raise NoRadialField(f"the half-angle {half_angle:g}° is beyond Jenike's plane-flow mass-flow limit "
-                            f"{limit:.1f}° ± {error:.1f}° ({'; '.join(chart.sources)}): the flow factor of mass flow "
-                            "does not apply, the hopper discharges in funnel flow")
-    return ()
-
-
 def _constant_verdict(flowability: float, ff: float) -> str:
     """What a flow function through the origin (constant ff_c) says against a constant flow factor."""
     if flowability > ff:
@@ -343,7 +319,7 @@ def _funnel_design(common: dict, phi: float, geometry: str, flow_function: FlowF
 
     phi_w, sigma_v = wall.at_load(bottom_stress)  # a table's φ_w at the σ1 it acts at
     sigma_v = bottom_stress(phi_w) if sigma_v is None else sigma_v
-    bounds.update(bin_width=bin_width, bin_height=bin_height, rathole_phi_w=phi_w)
+    bounds.update(bin_diameter=bin_width, bin_height=bin_height, rathole_phi_w=phi_w)
     if sigma_v > flow_function.measured_range[1]:
         return _rathole_beyond_the_flow_function(funnel, flow_function, bounds, sigma_v, G, ff_p, density, g,
                                                  bin_width, caveats + reasons)
@@ -414,8 +390,8 @@ def format_design(d: OutletDesign) -> str:
                          f"G(φ) = {b['rathole_function']:.4g})")
         else:
             lines.append(f"  critical rathole diameter: none — {d.rathole_diameter_reason}")
-        if "bin_width" in b:
-            lines.append(f"  bin {b['bin_width']:g} m × {b['bin_height']:g} m (given), Janssen's φ_w = "
+        if "bin_diameter" in b:
+            lines.append(f"  bin {b['bin_diameter']:g} m × {b['bin_height']:g} m (given), Janssen's φ_w = "
                          f"{b['rathole_phi_w']:.4g}°" + ("" if "rathole_consolidation_stress" not in b else
                                                          f" at σ1 = {b['rathole_consolidation_stress']:.4g} kPa"))
     lines += [f"  note: {c}" for c in d.caveats]

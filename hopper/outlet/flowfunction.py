@@ -72,10 +72,14 @@ class FlowFunction:
             if ffc not in FLOWABILITY_RANGE:
                 raise InvalidInput(f"flowability ff_c = {ffc:g} must exceed 1 (σc < σ1 for any bulk solid)")
             return
+        if isinstance(self.points, str) or any(isinstance(p, str) or np.size(p) != 2 for p in self.points):
+            raise InvalidInput(f"flow_function points must be (σ1, σc) pairs in kPa, got {self.points!r} (a text "
+                               "'σ1:σc,...' is read by hopper.outlet.flowfunction.parse_points)")
         if len(self.points) < 2:
             raise InvalidInput("flow_function needs at least two points σ1:σc")
         _check_count("flow_function", self.points)
         for k, (s1, sc) in enumerate(self.points, start=1):
+            s1, sc = finite(f"flow_function point {k}: σ1", s1), finite(f"flow_function point {k}: σc", sc)
             if not s1 > 0.0:
                 raise InvalidInput(f"flow_function point {k}: σ1 = {s1:g} kPa must be positive")
             if sc < 0.0:

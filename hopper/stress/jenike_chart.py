@@ -23,7 +23,7 @@ import importlib.resources
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from hopper.errors import AboveChartLine, OutsideChart
+from hopper.errors import AboveChartLine, NoRadialField, OutsideChart
 from hopper.validation import friction_pair, geometry as check_geometry
 
 #: the readings, a data file of the package (one row per chart and φ_w, each with its figure as source)
@@ -181,3 +181,26 @@ def chart_limit(phi: float, phi_w: float, geometry: str = "wedge") -> ChartLimit
     theta, reading, between = _interpolate(xs, thetas, [v[1] for v in values], phi)
     along = _interpolate(xs, thetas, [v[2] for v in values], phi)[1]  # the lines' own interpolation errors
     return ChartLimit(geometry, phi, phi_w, theta, reading, along + between, (lines[i].source, lines[i + 1].source))
+
+
+def plane_flow_check(phi: float, phi_w: float, half_angle: float) -> tuple[str, ...]:
+    """A wedge's mass-flow check, which its radial field does not give (docs/reference.md §3.3): NoRadialField beyond
+    Jenike's plane-flow boundary line (hopper.stress.jenike_chart) by more than its error (the hopper discharges in
+    funnel flow), a caveat within that error or where the chart does not cover the material, none inside."""
+    try:
+        chart = chart_limit(phi, phi_w, "wedge")
+    except AboveChartLine as exc:
+        raise NoRadialField(f"Jenike's plane-flow chart gives mass flow at no half-angle here ({exc}): the flow "
+                            "factor of mass flow does not apply, the hopper discharges in funnel flow") from None
+    except OutsideChart as exc:
+        return (f"whether this wedge discharges in mass flow is not known here: {exc}",)
+    limit, error = chart.critical_half_angle, chart.error
+    pattern, uncertain = chart.pattern_at(half_angle)
+    if uncertain:
+        return (f"the half-angle {half_angle:g}° lies within the error of Jenike's plane-flow mass-flow limit "
+                f"{limit:.1f}° ± {error:.1f}°: the flow pattern is uncertain",)
+    if pattern == "funnel":
+        raise NoRadialField(f"the half-angle {half_angle:g}° is beyond Jenike's plane-flow mass-flow limit "
+                            f"{limit:.1f}° ± {error:.1f}° ({'; '.join(chart.sources)}): the flow factor of mass flow "
+                            "does not apply, the hopper discharges in funnel flow")
+    return ()

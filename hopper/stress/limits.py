@@ -28,7 +28,7 @@ from hopper.errors import NoMassFlowLimit, NoRadialField, SolverFailure
 from hopper.stress import brent, kernels, outcomes
 from hopper.stress.equations import VELOCITY_POLE_DEG, wall_beta
 from hopper.stress.shooting import PLATEAU_X, Problem, Shooter, explore, find_root, make_problem, problem_checked
-from hopper.validation import friction_pair, in_open_range
+from hopper.validation import friction_pair, geometry as check_geometry, in_open_range
 
 #: the mass-flow limit is located to this accuracy in θ_w (rad, the width of the final bisection bracket)
 _THETA_TOL = math.radians(1e-3)
@@ -120,7 +120,8 @@ def existence_limit(phi: float, phi_w: float, geometry: str = "cone", rtol: floa
     comes down cleanly; otherwise, and for a wedge, the bisection on whether a field exists (`bisection_limit`).
     Cached: `critical-angle`, `velocity_limit` and every NoRadialField message ask for it.
     SolverFailure past MAX_LIMIT_EVALUATIONS in the bisection (φ_w within about 0.001° of φ near φ = 30°)."""
-    return _existence_limit(phi, phi_w, geometry, rtol)
+    phi, phi_w = friction_pair(phi, phi_w)  # floats, so that the cache takes numpy scalars and numeric text alike
+    return _existence_limit(phi, phi_w, check_geometry(geometry), in_open_range("rtol", rtol, 1e-15, 1e-2))
 
 
 @functools.lru_cache(maxsize=1024)
@@ -237,7 +238,8 @@ def critical_half_angle(phi: float, phi_w: float, geometry: str = "cone", rtol: 
     phi, phi_w in degrees. For a wedge the radial field gives no plane-flow limit and
     NoMassFlowLimit says so (see `plane_flow_limit`); NoRadialField when no half-angle has a field.
     """
-    if geometry == "wedge":
+    phi, phi_w = friction_pair(phi, phi_w)
+    if check_geometry(geometry) == "wedge":
         return plane_flow_limit(phi, phi_w)
     limit = existence_limit(phi, phi_w, geometry, rtol)
     if limit is None:
@@ -386,7 +388,7 @@ def plane_flow_limit(phi: float, phi_w: float) -> float:
 
     Raises NoMassFlowLimit with the reason; see docs/reference.md §3.3 (plane flow).
     """
-    friction_pair(phi, phi_w)
+    phi, phi_w = friction_pair(phi, phi_w)
     raise NoMassFlowLimit(
         f"the wedge radial field gives no plane-flow mass-flow limit (φ = {phi:g}°, φ_w = {phi_w:g}°): "
         "it exists to large half-angles; Jenike's plane-flow boundary is read from his charts instead "

@@ -40,6 +40,7 @@ from hopper.stress import kernels, outcomes
 from hopper.stress.equations import VELOCITY_POLE_DEG, axis_stress, wall_beta
 from hopper.stress.limits import no_field_reason
 from hopper.stress.shooting import PLATEAU_X, Problem, Shooter, find_root, make_problem, problem_checked
+from hopper.validation import MAX_ROWS, count, friction_pair, geometry as check_geometry, half_angle as half_angle_check
 
 PROFILE_TOLERANCES = (1e-11, 1e-15)
 """(rtol, atol) of the profile integrations s(θ), ψ(θ), ln f(θ) from the converged axis state."""
@@ -179,14 +180,17 @@ class RadialField:
         return self.tabulate(theta)[1]
 
     def stress(self, theta) -> dict[str, np.ndarray]:
-        """The stress components over ρ_b g r at θ (rad): sigma_rr, sigma_tt, sigma_rt, sigma_pp."""
+        """The stress components over ρ_b g r at θ (rad): sigma_rr, sigma_tt, sigma_rt, and for a cone the hoop stress
+        sigma_pp = s(1 + sin φ), the major principal stress by Haar–von Kármán (docs/reference.md §2.1; a wedge's
+        out-of-plane stress is not part of its plane-strain field)."""
         s, psi, _ = self.tabulate(theta)
         S = self._S
+        hoop = {"sigma_pp": s * (1 + S)} if self.m == 1 else {}
         return {
             "sigma_rr": s * (1 + S * np.cos(2 * psi)),
             "sigma_tt": s * (1 - S * np.cos(2 * psi)),
             "sigma_rt": s * S * np.sin(2 * psi),
-            "sigma_pp": s * (1 + S),
+            **hoop,
         }
 
     def velocity(self, theta) -> np.ndarray:
@@ -221,10 +225,8 @@ class RadialField:
     def profile(self, rows: int) -> dict[str, np.ndarray]:
         """The field at `rows` angles from the axis to the wall: θ and ψ in degrees, the stresses over ρ_b g r
         (σ_φφ only for the cone) and the velocity ratio f(θ)/f(0)."""
-        theta = np.linspace(0.0, self.theta_w, rows)
+        theta = np.linspace(0.0, self.theta_w, count("rows", rows, 2, MAX_ROWS))
         comps = self.stress(theta)
-        if self.m == 0:
-            del comps["sigma_pp"]
         return {"theta": np.degrees(theta), "s": self.s(theta), "psi": np.degrees(self.psi(theta)), **comps,
                 "velocity_ratio": self.velocity(theta)}
 
@@ -243,7 +245,9 @@ def solve_radial_field(phi: float, phi_w: float, half_angle: float, geometry: st
 
     Raises InvalidInput for bad input and NoRadialField where no radial field exists.
     """
-    return _solve(make_problem(phi, phi_w, half_angle, geometry, rtol), phi, phi_w, half_angle, geometry, integrator)
+    p = make_problem(phi, phi_w, half_angle, geometry, rtol)
+    (phi, phi_w), half_angle = friction_pair(phi, phi_w), half_angle_check(half_angle)  # the validated floats
+    return _solve(p, phi, phi_w, half_angle, check_geometry(geometry), integrator)
 
 
 def solve_radial_field_checked(phi: float, phi_w: float, half_angle: float, geometry: str = "cone",

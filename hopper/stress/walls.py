@@ -238,6 +238,9 @@ class WallLoads:
             "wall_ratio": self.passive_slice.wall_ratio,
             "slice_exponent": self.passive_slice.exponent,
             "slice_wall_normal": self.passive_slice.radial_wall_normal_coefficient,
+            **({} if self.passive_slice.radial_wall_normal_coefficient is not None else {"slice_wall_normal_reason": (
+                f"the slice exponent n = {self.passive_slice.exponent:.4g} ≤ 1: the y^n term dominates far below the "
+                "transition, so the slice solution has no part proportional to r to compare with N_w")}),
             "radial_wall_ratio": self.radial_slice.wall_ratio,
             "radial_slice_exponent": self.radial_slice.exponent,
             "distribution_factor": self.distribution_factor,
@@ -384,9 +387,9 @@ def filling_loads_checked(phi: float, phi_w: float, half_angle: float, geometry:
 def discharge_caveats(phi: float, phi_w: float, half_angle: float, geometry: str, steep: bool) -> tuple[str, ...]:
     """What the discharge (passive and radial-field) profiles assume that this hopper may not give: a flowing wall.
     A shallow hopper by EN 1991-4's test; a wedge beyond, or within the error of, Jenike's plane-flow line (its
-    radial field exists beyond it, docs/reference.md §3.3; hopper.outlet.design.plane_flow_check)."""
+    radial field exists beyond it, docs/reference.md §3.3; hopper.stress.jenike_chart.plane_flow_check)."""
     from hopper.errors import NoRadialField
-    from hopper.outlet.design import plane_flow_check
+    from hopper.stress.jenike_chart import plane_flow_check
 
     caveats = []
     if not steep:

@@ -30,7 +30,7 @@ def test_the_wedge_chart_draws_jenikes_plane_flow_line_and_no_flow_factor_beyond
     flow at every half-angle above); the flow factor of mass flow is contoured nowhere `hopper outlet` and the
     flow-factor table refuse it: each contour point lies left of the line (plus its error and one 1° grid step of
     interpolation) at its own φ_w, and none lies above the corner."""
-    from hopper.outlet.design import plane_flow_check
+    from hopper.stress.jenike_chart import plane_flow_check
 
     phi_ws = np.arange(4.0, 24.5, 1.0)
     boundary = limit_curve(lambda p, w: chart_limit(p, w, "wedge").critical_half_angle, 25.0, phi_ws)

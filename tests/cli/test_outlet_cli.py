@@ -49,7 +49,7 @@ def test_the_funnel_flow_design_needs_the_bin_and_echoes_it(user_error):
     user_error(_run(*args), "needs the bin's diameter and height")
     r = _run(*args, "--bin-width", "0.3", "--bin-height", "0.6", "--json")
     d = json.loads(r.stdout)
-    assert d["bin_width"] == 0.3 and d["bin_height"] == 0.6 and d["rathole_phi_w"] == 20.0
+    assert d["bin_diameter"] == 0.3 and d["bin_height"] == 0.6 and d["rathole_phi_w"] == 20.0
     assert d["rathole_diameter"] > 0.3 and any("exceeds the bin's 0.3 m" in c for c in d["caveats"])
     wide = json.loads(_run(*args, "--bin-width", "2", "--bin-height", "0.6", "--json").stdout)
     assert not any("exceeds the bin" in c for c in wide["caveats"])

@@ -81,6 +81,10 @@ def test_rose_tanaka_factor_switches_off_at_the_stagnant_zone_angle():
     assert c.rose_tanaka_factor(math.radians(50.0), stagnant) == 1.0
     assert c.rose_tanaka_factor(math.radians(45.0) - 1e-12, stagnant) == pytest.approx(1.0, rel=1e-9)  # continuous
     assert c.rose_tanaka_factor(math.radians(20.0), stagnant) > 1.0                                  # steeper: faster
+    # Rose & Tanaka's F = (tan θ tan φ_d)^-0.35 by hand: tan(20°)^-0.35 = 1.4244 at φ_d = 45°, tan 45° = 1
+    assert c.rose_tanaka_factor(math.radians(20.0), stagnant) == pytest.approx(1.4244, abs=1e-4)
+    assert c.rose_tanaka_factor(math.radians(20.0), math.radians(30.0)) == pytest.approx(
+        (math.tan(math.radians(20.0)) * math.tan(math.radians(30.0))) ** -0.35, rel=1e-12)
 
 
 def test_beverloo_flat_bottom_values():

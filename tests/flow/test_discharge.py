@@ -112,3 +112,21 @@ def test_below_the_checked_half_angles_the_rates_say_they_are_extrapolations():
     assert len(steep.caveats) == 1 and "extrapolation" in steep.caveats[0]
     assert steep.to_dict()["caveats"] == list(steep.caveats)
     assert discharge("hourglass", half_angle=SMALLEST_CHECKED_HALF_ANGLE, **kw).caveats == ()
+
+
+def test_a_wedge_beyond_jenikes_plane_flow_line_says_its_mass_flow_models_assume_mass_flow():
+    """The wedge's radial field exists far beyond Jenike's plane-flow line (43.0° at φ = 25°, φ_w = 15°), so mcjs and
+    Johanson answer there; each result says it assumes mass flow where his chart says funnel flow, and inside the
+    line says nothing."""
+    kw = dict(geometry="wedge", phi=25.0, phi_w=15.0, outlet=0.05)
+    for model in ("mcjs", "johanson"):
+        assert not any("plane-flow" in c for c in d.discharge(model, half_angle=30.0, **kw).caveats)
+        beyond = d.discharge(model, half_angle=70.0, **kw).caveats
+        assert any("assumes mass flow" in c and "funnel flow" in c for c in beyond)
+    assert not any("plane-flow" in c for c in d.discharge("beverloo", half_angle=70.0, **kw).caveats)
+
+
+def test_a_size_term_without_the_outlet_is_refused_not_dropped():
+    """V/√(g D) with a particle diameter and no outlet silently returned the value without the size term."""
+    with pytest.raises(InvalidInput, match="needs the outlet"):
+        d.dimensionless("mcjs", "cone", 25.0, 15.0, 20.0, particle_diameter=0.01)

@@ -245,3 +245,14 @@ def test_the_recommendation_keeps_its_invariants_on_any_scene(geometry, phi, wal
     assert lo <= rec.mass_flow_rate and (hi is None or hi >= rec.mass_flow_rate)
     assert rec.covered == (rec.outside == ())
     assert rec.evidence and all(e.flow_pattern == rec.flow_pattern and e.model == rec.model for e in rec.evidence)
+
+
+@pytest.mark.parametrize("pattern", ["Mass", "xyz", ""])
+def test_an_unknown_flow_pattern_is_refused(pattern):
+    """It was read as an undetermined pattern, printed as 'theory: xyz' and counted as a dimension outside the
+    evidence."""
+    from hopper.errors import InvalidInput
+    from hopper.flow.recommend import recommended_discharge
+
+    with pytest.raises(InvalidInput, match="flow_pattern"):
+        recommended_discharge(pattern, geometry="cone", phi=25.0, phi_w=15.0, half_angle=20.0, outlet=0.05)

@@ -137,3 +137,11 @@ def test_vertical_channel_limit(geometry):
 def test_no_flow_factor_beyond_the_mass_flow_limit():
     with pytest.raises(NoRadialField, match="mass-flow limit"):
         flow_factor(40.0, 20.0, 31.0, "cone")
+
+
+def test_a_wedge_flow_factor_beyond_the_plane_flow_line_carries_its_caveat():
+    """The wedge's field, hence its ff, exists beyond Jenike's plane-flow line (43.0° at φ = 25°, φ_w = 15°), where the
+    hopper discharges in funnel flow and the flow factor of mass flow does not apply (hopper outlet refuses there)."""
+    assert not any("plane-flow" in c for c in flow_factor(25.0, 15.0, 30.0, "wedge").caveats)
+    assert any("beyond Jenike's plane-flow" in c for c in flow_factor(25.0, 15.0, 70.0, "wedge").caveats)
+    assert not any("plane-flow" in c for c in flow_factor(25.0, 15.0, 30.0, "cone").caveats)

@@ -228,3 +228,11 @@ def test_a_wall_angle_without_a_field_above_the_critical_point_does_not_refuse_t
     assert cp.consolidation_stress < 1.0 and cp.phi_w == 20.0
     assert cp.strength == pytest.approx(cp.consolidation_stress / flow_factor(40.0, 20.0, 20.0).flow_factor)
     assert any("leaves no radial field" in c for c in d.caveats)
+
+
+@pytest.mark.parametrize("g", [0.0, -9.81, float("nan")])
+def test_a_gravity_outside_its_range_is_refused_not_a_negative_or_nan_outlet(g):
+    """B_min = H σ_crit/(ρ_b g): a g of 0, below 0 or NaN gave a ZeroDivisionError, −0.217 m and NaN."""
+    ff = FlowFunction(points=((1.0, 0.8), (2.0, 1.2), (5.0, 2.0), (10.0, 3.0)))
+    with pytest.raises(InvalidInput, match="g"):
+        outlet_design(40.0, 20.0, 20.0, "cone", ff, density=1000.0, g=g)

@@ -74,3 +74,14 @@ outlet = 0.2
 """)
     with pytest.raises(InvalidInput, match=f"material.flow_function: {MAX_POINTS + 1} points"):
         scene_from_dict(data)
+
+
+@pytest.mark.parametrize("points, says", [
+    (((1.0, float("nan")), (2.0, 1.0), (5.0, 2.0)), "σc must be a finite number"),  # passed both range checks
+    ("1:0.5,2:1", "parse_points"),  # a text is not pairs
+    (((1.0, 0.5), (2.0,)), "pairs"),
+])
+def test_points_that_are_not_finite_pairs_are_refused(points, says):
+    """A NaN σc made the outlet design say 'free flowing'; a text of points failed with a bare ValueError."""
+    with pytest.raises(InvalidInput, match=says):
+        FlowFunction(points=points)

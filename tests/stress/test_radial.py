@@ -247,3 +247,25 @@ def test_profile_agrees_with_scipy_on_the_same_odes(case):
         assert np.all(f.velocity(np.linspace(end * 1.0001, f.theta_w, 5)) == 0.0)
     else:
         assert f.velocity_zero_angle is None
+
+
+def test_numpy_scalars_and_numeric_text_give_the_same_answers_and_errors_as_floats():
+    """The inputs are validated to floats once, and the result and its errors use those: a 0-d array or '25' raised
+    TypeError or ValueError on the no-field path (the message formatted, the limit cache hashed, the raw input)."""
+    assert solve_radial_field(np.array(25.0), 15, 20).phi == 25.0
+    for phi in (np.array(25.0), "25", np.float32(25.0)):
+        with pytest.raises(NoRadialField, match="46.47"):
+            solve_radial_field(phi, 15, 60)
+        assert critical_half_angle(phi, 15) == pytest.approx(critical_half_angle(25.0, 15.0), abs=1e-9)
+
+
+def test_a_wedge_has_no_hoop_stress_and_a_profile_needs_two_rows():
+    """σ_φφ = s(1 + sin φ) is the cone's Haar–von Kármán hoop stress; the wedge's plane-strain field has none, in stress()
+    as in profile(). rows is an integer of at least 2."""
+    wedge = solve_radial_field(25.0, 15.0, 20.0, "wedge")
+    assert "sigma_pp" not in wedge.stress(0.2) and "sigma_pp" not in wedge.profile(5)
+    cone = solve_radial_field(25.0, 15.0, 20.0)
+    assert cone.stress(0.2)["sigma_pp"] == pytest.approx(cone.s(0.2) * (1 + math.sin(math.radians(25.0))))
+    for rows in (-1, 0, 1, 2.5):
+        with pytest.raises(InvalidInput, match="rows"):
+            cone.profile(rows)

@@ -351,3 +351,11 @@ def test_a_shallow_hopper_mobilises_part_of_its_wall_friction_continuously():
     loads = wall_loads(30.0, phi_w, 60.0, "wedge", 0.3, 2.0, 4.0, 1500.0, lateral_ratio=k)
     assert not loads.steep and any("shallow hopper" in c for c in loads.caveats)
     assert loads.filling_slice.wall_friction == pytest.approx(0.5 / (2.0 * math.tan(math.radians(60.0))))
+
+
+def test_a_null_slice_coefficient_says_why():
+    """φ_w = 0 in a 60° wedge: n = F − 1 ≤ 1, so the slice solution has no part proportional to r (its y^n term
+    dominates far below the transition) and `slice_wall_normal` is null, with the reason beside it."""
+    d = wall_loads(25.0, 0.0, 60.0, "wedge", 0.05, 0.3, 0.6, 1520.0).to_dict()
+    assert d["slice_exponent"] <= 1.0 and d["slice_wall_normal"] is None and "n = " in d["slice_wall_normal_reason"]
+    assert "slice_wall_normal_reason" not in wall_loads(30.0, 20.0, 20.0, "cone", 0.3, 2.0, 4.0, 1500.0).to_dict()
