@@ -18,6 +18,7 @@ _LAZY = {
     "arnold_mclean_half_angle": "hopper.stress.limits",
     "critical_half_angle": "hopper.stress.limits",
     "existence_limit": "hopper.stress.limits",
+    "lowest_limit": "hopper.stress.criteria",
     "velocity_limit": "hopper.stress.limits",
 }
 

@@ -146,7 +146,7 @@ def _not_covered(line: ChartLine, phi_w: float, above: bool) -> OutsideChart:
     return AboveChartLine(text) if above else OutsideChart(text)
 
 
-def chart_limit(phi: float, phi_w: float, geometry: str = "wedge") -> ChartLimit:
+def chart_limit(phi: float, phi_w: float, geometry: str = "cone") -> ChartLimit:
     """θ_crit(φ, φ_w) (deg) read off Jenike's charts (Schulze Figs. 10.30–10.45), with its error.
 
     Raises OutsideChart outside the charts (φ = 25°–60°, and at each φ the φ_w its bracketing lines span: the range

@@ -235,7 +235,10 @@ def _bracket_descent(theta_down) -> list[tuple[float, float]]:
 def critical_half_angle(phi: float, phi_w: float, geometry: str = "cone", rtol: float = 1e-9) -> float:
     """Jenike's mass-flow limit (deg): for a cone, the largest half-angle with a radial stress field.
 
-    phi, phi_w in degrees. For a wedge the radial field gives no plane-flow limit and
+    Below φ ≈ 28° it is ill-conditioned and lies several degrees above Jenike's chart and Arnold–McLean (φ = 25°,
+    φ_w = 20°: 37.9° against the chart's 29.4°; docs/reference.md §3.6): for a design, take
+    hopper.stress.criteria.lowest_limit, the half-angle below which every criterion gives mass flow (what
+    `hopper design` calls mass flow). phi, phi_w in degrees. For a wedge the radial field gives no plane-flow limit and
     NoMassFlowLimit says so (see `plane_flow_limit`); NoRadialField when no half-angle has a field.
     """
     phi, phi_w = friction_pair(phi, phi_w)

@@ -65,7 +65,9 @@ class SolverInfo:
 
 @dataclass(frozen=True)
 class RadialField:
-    """A converged radial stress field. Angles in the public fields are in degrees; θ arguments in rad.
+    """A converged radial stress field. The fields (phi, phi_w, half_angle, psi_max) and to_dict() are in degrees; the
+    derived properties theta_w and beta_w, the θ arguments of the profile methods and the ψ that psi(θ) returns are in
+    radians, as the ODEs take them (compare psi(θ) with math.radians(psi_max), not with psi_max).
 
     Stress coefficients are stresses over ρ_b g r (r = distance from the apex), compressive-positive.
     """
