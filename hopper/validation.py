@@ -5,6 +5,7 @@ the scene readers (hopper.schema, for hopper.scene and hopper.dem.scene_schema) 
 accepted or refused alike whether it comes from a Python call, the command line or a scene file.
 """
 import math
+import numbers
 import unicodedata
 from dataclasses import dataclass
 
@@ -160,10 +161,11 @@ def flow_rate(value: float, name: str = "flow_rate") -> float:
 
 
 def count(name: str, value: int, lo: int, hi: int) -> int:
-    """An integer lo ≤ value ≤ hi (not a bool), or InvalidInput naming it and the range."""
-    if isinstance(value, bool) or not isinstance(value, int) or not lo <= value <= hi:
+    """An integer lo ≤ value ≤ hi (a Python or numpy integer, not a bool), as int, or InvalidInput naming it and the
+    range."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or not lo <= value <= hi:
         raise InvalidInput(f"{name} must be an integer from {lo} to {hi:,}, got {value!r}")
-    return value
+    return int(value)
 
 
 LINE_BREAKING = ("Cc", "Zl", "Zp")

@@ -81,3 +81,15 @@ def test_a_value_is_treated_alike_in_a_scene_file_and_in_the_api(table, key, api
         assert f"{table}.{key}" in str(from_scene.value)
         named = [str(r) for r in vars(validation).values() if isinstance(r, Range) and str(r) in str(from_api.value)]
         assert all(bounds in str(from_scene.value) for bounds in named)
+
+
+def test_a_count_takes_numpy_integers_and_refuses_bools_and_floats():
+    """np.arange and friends give numpy integers: wall_loads(..., rows=np.int64(5)) was refused as 'not an integer'."""
+    import numpy as np
+
+    from hopper.validation import count
+
+    assert count("rows", np.int64(5), 2, 10) == 5 and type(count("rows", np.int64(5), 2, 10)) is int
+    for bad in (True, np.bool_(True), 2.0, "5"):
+        with pytest.raises(InvalidInput, match="rows must be an integer"):
+            count("rows", bad, 0, 10)
