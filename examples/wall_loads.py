@@ -1,8 +1,9 @@
 """Wall loads of glass beads in a conical hopper under a circular bin, and the same in a wedge under a plane bin.
 
 Run: python examples/wall_loads.py [chart.png]
-Prints the radial-field wall stress coefficient, the slice-method exponent, Janssen's bin pressure and the switch
-stress at the transition, and writes the wall-stress chart of the cone.
+Prints the radial-field wall stress coefficient, the slice-method exponent, Janssen's bin pressure, the switch
+stress at the transition and the filling load (EN 1991-4's F_f) at the outlet beside the discharge one, and writes
+the wall-stress chart of the cone.
 """
 import sys
 
@@ -24,7 +25,9 @@ def main(chart: str = "wall_loads.png") -> None:
               f"(n = {loads.passive_slice.exponent:.4f}); radial-field F = {loads.radial_slice.wall_ratio:.4f} "
               f"(n = {loads.radial_slice.exponent:.4f}); K = {loads.janssen.lateral_ratio:.4f}; "
               f"bin wall pressure at the transition {loads.bin_wall_normal_at_transition_kpa:.3f} kPa; "
-              f"switch stress {loads.switch_stress_kpa:.3f} kPa (radial-field F: {loads.switch_stress_radial_kpa:.3f})")
+              f"switch stress {loads.switch_stress_kpa:.3f} kPa (radial-field F: {loads.switch_stress_radial_kpa:.3f}); "
+              f"at the outlet filling {loads.filling_wall_normal_kpa[0]:.3f} kPa (F_f = "
+              f"{loads.filling_slice.wall_ratio:.4f}), discharge slice {loads.slice_wall_normal_kpa[0]:.3f} kPa")
         if geometry == "cone":
             save_figure(wall_stress_figure(loads), chart)
     print(f"wrote {chart}")
