@@ -91,7 +91,7 @@ def stress(geometry: str, phi: float, phi_w: float, half_angle: float, rtol: flo
 def critical_angle(geometry: str, phi: float, phi_w: float, as_json: bool) -> None:
     """Mass-flow limit: cone, the largest half-angle with a radial stress field; wedge, Jenike's chart [deg]."""
     from hopper.errors import HopperError, NoMassFlowLimit
-    from hopper.stress.limits import arnold_mclean_limit, critical_half_angle, velocity_limit
+    from hopper.stress.limits import arnold_mclean_limit, critical_half_angle, velocity_limit, wall_velocity_vanishes
 
     data = {"geometry": geometry, "phi": phi, "phi_w": phi_w}
     lines = [f"Mass-flow limit, {geometry}, φ = {phi:g}°, φ_w = {phi_w:g}°"]
@@ -127,8 +127,9 @@ def critical_angle(geometry: str, phi: float, phi_w: float, as_json: bool) -> No
         lines.append("  velocity profile f(θ) first vanishes inside the hopper at: "
                      + (f"{velocity:.2f}° (diagnostic, not Jenike's criterion)" if velocity is not None
                         else "never below the existence limit"))
-    except HopperError as exc:
-        data.update(velocity_limit=None, velocity_limit_reason=str(exc))
+    except HopperError as exc:  # 0°, mass flow at no half-angle, where f vanishes at the wall at every one
+        stagnant = wall_velocity_vanishes(phi, phi_w) is not None
+        data.update(velocity_limit=0.0 if stagnant else None, velocity_limit_reason=str(exc))
         lines.append(f"  velocity profile: {exc}")
     if geometry == "cone":
         lines.append(_spread_line(phi, phi_w, data))
@@ -156,8 +157,10 @@ def _spread_line(phi: float, phi_w: float, data: dict) -> str:
     if spread is None:
         return f"  spread of the criteria: none — {why}"
     if spread[0] == 0.0:
-        return (f"  spread of the criteria: 0°–{spread[1]:.2f}°: the velocity criterion gives mass flow at no "
-                "half-angle, so no half-angle has mass flow by every criterion (hopper design; docs/reference.md §3.6)")
+        none = [c["criterion"] for c in data["criteria"] if c["mass_flow_limit"] == 0.0]
+        return (f"  spread of the criteria: 0°–{spread[1]:.2f}°: the {' and '.join(none)} "
+                f"criteri{'a give' if len(none) > 1 else 'on gives'} mass flow at no half-angle, so no half-angle has "
+                "mass flow by every criterion (hopper design; docs/reference.md §3.6)")
     return (f"  spread of the criteria: {spread[0]:.2f}°–{spread[1]:.2f}°: every criterion gives mass flow below "
             f"{spread[0]:.2f}°, and a half-angle inside the spread has an uncertain flow pattern (hopper design; "
             "docs/reference.md §3.6)")

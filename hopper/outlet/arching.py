@@ -116,7 +116,7 @@ def flow_factor(phi: float, phi_w: float, half_angle: float, geometry: str = "co
     try:
         plane = plane_flow_check(field.phi, field.phi_w, field.half_angle)
     except NoRadialField as exc:
-        plane = (str(exc),)
+        plane = (f"{exc}, where the flow factor of mass flow does not apply",)
     return replace(result, caveats=result.caveats + plane)
 
 

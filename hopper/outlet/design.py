@@ -234,8 +234,16 @@ def outlet_design_checked(phi: float, wall: WallFriction, half_angle: float, geo
         found = factor(wall.at(s1))
         return None if isinstance(found, NoRadialField) else found.flow_factor
 
+    def plane_flow(phi_w: float) -> tuple[str, ...]:
+        """Jenike's plane-flow line at this φ_w: its caveats, or NoRadialField saying what it means for the design."""
+        try:
+            return plane_flow_check(phi, phi_w, half_angle)
+        except NoRadialField as exc:
+            raise NoRadialField(f"{exc}: the flow factor of mass flow does not apply (size its outlet against "
+                                "ratholes: flow pattern funnel)") from None
+
     first = wall.points[0][0] if wall.points else 0.0
-    plane = plane_flow_check(phi, wall.at(first), half_angle) if geometry == "wedge" else ()
+    plane = plane_flow(wall.at(first)) if geometry == "wedge" else ()
     if isinstance(factor(wall.at(first)), NoRadialField):
         raise NoRadialField(f"{factor(wall.at(first))}: the flow factor of mass flow is not defined there, the hopper "
                             "discharges in funnel flow (size its outlet against ratholes: flow pattern funnel)")
@@ -250,7 +258,7 @@ def outlet_design_checked(phi: float, wall: WallFriction, half_angle: float, geo
                             rathole_diameter_reason="mass flow: the whole contents move, no rathole forms",
                             caveats=(*factor(wall.at(first)).caveats, *plane))
     if geometry == "wedge" and wall.points:  # the line again at the φ_w the critical stress sees
-        plane = plane_flow_check(phi, wall.at(cp.consolidation_stress), half_angle)
+        plane = plane_flow(wall.at(cp.consolidation_stress))
     caveats = [*factor(wall.at(cp.consolidation_stress)).caveats, *cp.caveats, *plane]  # those of the answer only
     if wall.points and wall.held(cp.consolidation_stress):
         caveats.append("φ_w is held at the nearest measured point at the critical stress")

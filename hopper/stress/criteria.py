@@ -87,19 +87,21 @@ def lowest_limit(phi: float, phi_w: float) -> float:
     every criterion gives mass flow. The velocity criterion is searched only below the others' lowest, which is all
     that can lower it: four times cheaper at φ ≥ 30°, where its profile stays positive. NoRadialField where no
     criterion gives a limit; NoMassFlowLimit where every one that answers puts it at or above TOP only (a field up to
-    89.9°: mass flow at every half-angle) and where the velocity profile vanishes at the wall at every half-angle
-    (mass flow at none)."""
+    89.9°: mass flow at every half-angle). 0° where the velocity profile vanishes at the wall at every half-angle:
+    mass flow at none."""
     from hopper.errors import NoMassFlowLimit, NoRadialField
+    from hopper.validation import friction_pair
 
+    phi, phi_w = friction_pair(phi, phi_w)
     others = _searchless_criteria(phi, phi_w)
     values = [c.value if c.value is not None else c.at_least for c in others]
     values = [v for v in values if v is not None]
     if not values:
         raise NoRadialField("no mass-flow criterion gives a limit: " + "; ".join(c.reason for c in others if c.reason))
     lowest = min(values)
+    if lowest == 0.0:  # no radial field at any half-angle: mass flow at none, nothing lower to search for
+        return 0.0
     velocity = _velocity_criterion(phi, phi_w, up_to=lowest)
-    if velocity.value == 0.0:
-        raise NoMassFlowLimit(f"{velocity.reason}: mass flow at no half-angle")
     if velocity.value is not None:
         return min(lowest, velocity.value)
     if not any(c.value is not None for c in others):
@@ -135,6 +137,9 @@ def _criterion(name: str, compute, at_least: float | None = None) -> Criterion:
 
 def mass_flow_criteria(phi: float, phi_w: float, dem_transition: float | None = None) -> MassFlowCriteria:
     """Every criterion's limit for a cone (deg in, deg out), with the DEM's transition if one was measured."""
+    from hopper.validation import friction_pair
+
+    phi, phi_w = friction_pair(phi, phi_w)
     existence, arnold_mclean, chart = _searchless_criteria(phi, phi_w)
     top = existence.value if existence.value is not None else existence.at_least
     criteria = (existence,
@@ -145,11 +150,26 @@ def mass_flow_criteria(phi: float, phi_w: float, dem_transition: float | None = 
     return MassFlowCriteria(phi, phi_w, criteria)
 
 
+def _existence_criterion(phi: float, phi_w: float) -> Criterion:
+    """The existence criterion (hopper.stress.limits.existence_limit): a limit of 0°, mass flow at no half-angle, where
+    no half-angle has a radial field (walls too rough); at least TOP where the field exists up to it."""
+    from hopper.errors import NoRadialField
+    from hopper.stress.limits import existence_limit
+
+    try:
+        existence_limit(phi, phi_w, "cone")  # cached: the criterion below reads it again
+    except NoRadialField as exc:
+        return Criterion("existence", 0.0, str(exc))
+    except HopperError:
+        pass  # a solver failure: the criterion gives no limit, with the reason
+    return _criterion("existence", lambda: existence_limit(phi, phi_w, "cone"), TOP)
+
+
 def _searchless_criteria(phi: float, phi_w: float) -> tuple[Criterion, Criterion, Criterion]:
     """The existence, Arnold–McLean and chart criteria of a cone (deg): all but the velocity search and the DEM."""
     from hopper.stress.jenike_chart import chart_limit
-    from hopper.stress.limits import arnold_mclean_limit, existence_limit
+    from hopper.stress.limits import arnold_mclean_limit
 
-    return (_criterion("existence", lambda: existence_limit(phi, phi_w, "cone"), TOP),
+    return (_existence_criterion(phi, phi_w),
             _criterion("arnold_mclean", lambda: arnold_mclean_limit(phi, phi_w)),
             _criterion("chart", lambda: chart_limit(phi, phi_w, "cone").critical_half_angle))

@@ -190,8 +190,8 @@ def plane_flow_check(phi: float, phi_w: float, half_angle: float) -> tuple[str, 
     try:
         chart = chart_limit(phi, phi_w, "wedge")
     except AboveChartLine as exc:
-        raise NoRadialField(f"Jenike's plane-flow chart gives mass flow at no half-angle here ({exc}): the flow "
-                            "factor of mass flow does not apply, the hopper discharges in funnel flow") from None
+        raise NoRadialField(f"Jenike's plane-flow chart gives mass flow at no half-angle here ({exc}): the hopper "
+                            "discharges in funnel flow") from None
     except OutsideChart as exc:
         return (f"whether this wedge discharges in mass flow is not known here: {exc}",)
     limit, error = chart.critical_half_angle, chart.error
@@ -201,6 +201,6 @@ def plane_flow_check(phi: float, phi_w: float, half_angle: float) -> tuple[str, 
                 f"{limit:.1f}° ± {error:.1f}°: the flow pattern is uncertain",)
     if pattern == "funnel":
         raise NoRadialField(f"the half-angle {half_angle:g}° is beyond Jenike's plane-flow mass-flow limit "
-                            f"{limit:.1f}° ± {error:.1f}° ({'; '.join(chart.sources)}): the flow factor of mass flow "
-                            "does not apply, the hopper discharges in funnel flow")
+                            f"{limit:.1f}° ± {error:.1f}° ({'; '.join(chart.sources)}): the hopper discharges in "
+                            "funnel flow")
     return ()

@@ -299,7 +299,8 @@ VELOCITY_HOLE_SEARCH = math.degrees(_SCAN_STEP)
 def wall_velocity_vanishes(phi: float, phi_w: float) -> str | None:
     """Why the radial velocity profile vanishes at the wall at every half-angle, ψ_w = 90° + β_w ≥ 135°
     (docs/reference.md §2.5; φ, φ_w in degrees), so that no half-angle gives mass flow by the velocity criterion; None
-    where ψ_w < 135°."""
+    where ψ_w < 135°. InvalidInput or RougherWall for angles friction_pair refuses."""
+    phi, phi_w = friction_pair(phi, phi_w)
     psi_wall = 90.0 + math.degrees(wall_beta(math.radians(phi), math.radians(phi_w)))
     if psi_wall < VELOCITY_POLE_DEG:
         return None

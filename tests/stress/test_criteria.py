@@ -4,7 +4,6 @@ import math
 
 import pytest
 
-from hopper.errors import NoRadialField
 from hopper.stress.criteria import lowest_limit, mass_flow_criteria
 
 
@@ -74,11 +73,24 @@ def test_the_lowest_limit_is_the_lower_end_of_the_spread(phi, phi_w):
     assert lowest_limit(phi, phi_w) <= existence
 
 
-def test_no_criterion_no_lowest_limit():
-    """φ = 60°, φ_w = 50°: no radial field at any half-angle, Arnold–McLean negative, off Jenike's chart."""
-    assert mass_flow_criteria(60.0, 50.0).spread is None
-    with pytest.raises(NoRadialField, match="no mass-flow criterion gives a limit"):
-        lowest_limit(60.0, 50.0)
+def test_no_radial_field_at_any_half_angle_is_mass_flow_at_none():
+    """φ = 60°, φ_w = 50°: no radial field at any half-angle (Arnold–McLean negative, off Jenike's chart): the existence
+    criterion's limit is 0°, mass flow at no half-angle, and so is the lowest."""
+    c = mass_flow_criteria(60.0, 50.0)
+    assert c.values["existence"] == 0.0 and "no radial stress field" in c.criteria[0].reason
+    assert c.spread[0] == 0.0 and lowest_limit(60.0, 50.0) == 0.0
+
+
+@pytest.mark.parametrize("phi, phi_w, error", [(30.0, 35.0, "smaller than phi"), (float("nan"), 10.0, "finite"),
+                                               ("x", 10.0, "number")])
+def test_bad_angles_are_refused_by_the_criteria(phi, phi_w, error):
+    """A rougher wall, NaN or text: the package's error, not a math domain error or a bogus 0° from a NaN ψ_w."""
+    from hopper.errors import InvalidInput
+
+    for f in (lowest_limit, mass_flow_criteria):
+        with pytest.raises(InvalidInput, match=error):
+            f(phi, phi_w)
+    assert lowest_limit("40", 20) == lowest_limit(40.0, 20.0)
 
 
 def test_a_limit_known_only_as_a_bound_is_no_limit():
@@ -97,13 +109,10 @@ def test_a_wall_where_the_velocity_vanishes_at_every_half_angle_gives_mass_flow_
     """ψ_w = 90° + β_w ≥ 135° (docs/reference.md §2.5): f(θ) vanishes at the wall whatever the half-angle, so the velocity
     criterion gives mass flow at no half-angle (a limit of 0°) and no half-angle has mass flow by every criterion,
     though the field exists and Arnold–McLean and the chart give a few degrees. hopper design calls such a cone funnel
-    flow at any half-angle (its stagnant wall), so the lowest limit must not be those few degrees."""
-    from hopper.errors import NoMassFlowLimit
-
+    flow at any half-angle (its stagnant wall), so the lowest limit must not be those few degrees: it is 0°."""
     sin_phi = math.sin(math.radians(phi))
     beta_w = 0.5 * (math.radians(phi_w) + math.asin(math.sin(math.radians(phi_w)) / sin_phi))
     assert 90.0 + math.degrees(beta_w) >= 135.0
     c = mass_flow_criteria(phi, phi_w)
     assert c.values["velocity"] == 0.0 and c.spread[0] == 0.0 and c.values["existence"] > 1.0
-    with pytest.raises(NoMassFlowLimit, match="mass flow at no half-angle"):
-        lowest_limit(phi, phi_w)
+    assert lowest_limit(phi, phi_w) == 0.0
