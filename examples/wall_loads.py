@@ -25,7 +25,8 @@ def main(chart: str = "wall_loads.png") -> None:
               f"(n = {loads.passive_slice.exponent:.4f}); radial-field F = {loads.radial_slice.wall_ratio:.4f} "
               f"(n = {loads.radial_slice.exponent:.4f}); K = {loads.janssen.lateral_ratio:.4f}; "
               f"bin wall pressure at the transition {loads.bin_wall_normal_at_transition_kpa:.3f} kPa; "
-              f"switch stress {loads.switch_stress_kpa:.3f} kPa (radial-field F: {loads.switch_stress_radial_kpa:.3f}); "
+              f"switch stress {loads.switch_stress_kpa:.3f} kPa "
+              f"(radial-field F: {loads.switch_stress_radial_kpa:.3f}); "
               f"at the outlet filling {loads.filling_wall_normal_kpa[0]:.3f} kPa (F_f = "
               f"{loads.filling_slice.wall_ratio:.4f}), discharge slice {loads.slice_wall_normal_kpa[0]:.3f} kPa")
         if geometry == "cone":

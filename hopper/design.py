@@ -312,7 +312,8 @@ def wall_angle_used(scene: DesignScene, stress_of, what: str) -> WallAngle:
 def wall_loads(scene: DesignScene, pattern: str) -> WallLoads:
     """The peak wall normal stress and where it acts, and the switch stress; φ_w from a table at the peak stress.
     Heights are above the hopper's (virtual) apex, for a flat bottom above the bin floor. The profile along the wall
-    (hopper.stress.walls.WallLoads, 101 rows) where the hopper's loads were solved, None for Janssen's bin alone."""
+    (hopper.stress.walls.WallLoads, 101 rows) in mass flow, None otherwise (a flat bottom: Janssen's bin alone;
+    funnel flow: the filling load and Janssen, which need no radial field)."""
     import numpy as np
 
     m, h = scene.material, scene.hopper
@@ -341,7 +342,7 @@ def wall_loads(scene: DesignScene, pattern: str) -> WallLoads:
             hopper, bin_ = f.hopper_wall_normal_pa / 1e3, f.bin_wall_normal_pa / 1e3
             i, j = int(np.argmax(hopper)), int(np.argmax(bin_))
             transition = f.filling_slice.transition_height_m
-            if hopper[i] >= bin_[j]:
+            if hopper[i] >= bin_[j]:  # the hopper's top is F_f σ_vt ≥ 0.8 σ_vt: the bin's K σ_vt wins only if K > F_f
                 return float(hopper[i]), float(f.heights_m[i]), "hopper"
             return float(bin_[j]), transition + h.bin_height - float(f.bin_depths_m[j]), "bin"
 
@@ -370,7 +371,7 @@ def wall_loads(scene: DesignScene, pattern: str) -> WallLoads:
     i = int(np.argmax(values))
     return WallLoads(Outcome(STEP_MODELS["wall_loads"]),
                      PeakWallStress(float(values[i]), float(result.heights_m[i]), "the hopper's virtual apex",
-                                    result.region[i], name), wall, None, result)
+                                    result.region[i], name), wall, "; ".join(result.caveats) or None, result)
 
 
 def outlet(scene: DesignScene, pattern: str) -> Outlet:
@@ -603,7 +604,8 @@ def _discharge_lines(r: Discharge, geometry: str) -> list[str]:
 
 
 def _wall_loads_text(r: WallLoads) -> str:
-    """The peak wall normal stress, where it acts and by which model, the φ_w a table gave, the switch stress."""
+    """The peak wall normal stress, where it acts and by which model, the φ_w a table gave, the switch stress, and the
+    note on the model (funnel flow's loads, the discharge profiles' caveats)."""
     p, loads = r.peak, r.profile
     text = (f"peak wall normal stress {p.stress:.4g} kPa at {p.height:.3g} m above {p.datum} ({p.region}"
             + (f", {p.model})" if p.model else ")")
@@ -611,7 +613,7 @@ def _wall_loads_text(r: WallLoads) -> str:
     if loads is not None and loads.switch_stress_kpa is not None:
         text += (f"; switch stress {loads.switch_stress_kpa:.4g} kPa at the transition "
                  f"({loads.switch_stress_radial_kpa:.4g} kPa with the radial field's ratio)")
-    return text
+    return text + (f"; {r.reason}" if r.reason else "")
 
 
 def _outlet_text(d, outlet: float) -> str:

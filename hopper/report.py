@@ -30,7 +30,8 @@ ASSUMPTIONS = {
                  "diameter is known (§4.8); the recommended rate and its band from the models' measured errors "
                  "against DEM (§4.9)",
     "wall_loads": "radial stress field σ_n = ρ_b g r N_w (§2.4); slice method with the passive wall ratio F (§5, "
-                  "§6.2); Janssen in the bin with Jaky's K0 (§6.6)",
+                  "§6.2); EN 1991-4's filling load F_f on the slice (§6.4), alone in the hopper in funnel flow; "
+                  "Janssen in the bin with Jaky's K0 (§6.6)",
     "outlet": "Jenike's flow factor from the radial field (§12.1), H(θ) (§12.2), critical outlet (§12.3), rathole "
               "function (§12.4)",
     "funnel_flow": "Nedderman & Tüzün's kinematic model, B from the scene (§7)",
@@ -113,7 +114,7 @@ def _figures(design) -> list[tuple[str, str, object]]:
         figures.append(("mass_flow", caption, fig))
     step = design.ran.get("wall_loads")
     loads = None if step is None else step.profile
-    if loads is not None:  # the profile the design's wall loads were read from (None: Janssen's bin alone)
+    if loads is not None:  # the profile the design's wall loads were read from (None outside mass flow)
         from hopper.charts.walls import wall_stress_figure
 
         figures.append(("wall_stress", "Wall normal stress along the hopper and the bin"

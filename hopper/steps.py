@@ -155,7 +155,7 @@ class Discharge(StepResult):
 @dataclass(frozen=True)
 class PeakWallStress:
     """Where the wall normal stress is largest: its value (kPa), its height (m) above `datum`, the region (hopper or
-    bin) and the model that gives it there (None for Janssen's bin alone)."""
+    bin) and the model that gives it there (None for Janssen's bin)."""
 
     stress: float
     height: float
@@ -169,7 +169,7 @@ class WallLoads(StepResult):
     """The peak wall normal stress and where it acts; the switch stress at the transition (kPa, the slice method's
     and the radial field's ratio's) and the transition's height (m); the φ_w the loads took; a note on the model
     (None when there is nothing to add); the profile along the wall they were read from (hopper.stress.walls.WallLoads,
-    None for Janssen's bin alone; not part of to_dict), and the flow pattern assumed."""
+    None outside mass flow; not part of to_dict), and the flow pattern assumed."""
 
     outcome: Outcome
     peak: PeakWallStress

@@ -288,8 +288,8 @@ def critical_table(phis, phi_ws, geometry: str = "cone", criterion: str = "lowes
     elif criterion == "lowest":
         values, reasons = _grid(phis, phi_ws, _lowest_limit)
         legend = (f"; every mass-flow criterion gives mass flow below it; 0: mass flow at no half-angle (no radial "
-                  f"field, or the velocity vanishes at the wall at every one); {MISSING}: mass flow at every half-angle "
-                  "up to 89.9°, or φ_w ≥ φ")
+                  f"field, or the velocity vanishes at the wall at every one); {MISSING}: mass flow at every "
+                  "half-angle up to 89.9°, or φ_w ≥ φ")
         source, title = "hopper.stress.criteria.lowest_limit", "Critical half-angle, cone, lowest of the criteria"
     else:
         values, reasons = _grid(phis, phi_ws, lambda p, pw: _limit(p, pw))

@@ -47,8 +47,8 @@ def _pattern_labels(ax, mass_edge: np.ndarray, funnel_edge: np.ndarray, phi_ws: 
 def design_chart(phi: float, geometry: str, half_angles, phi_ws, design=None) -> Figure:
     """ff contours (solid) over θ_w (x) × φ_w (y) and `design` marked, with the mass-flow boundaries: a cone's radial
     field limit (dashed) and its lowest criterion (dotted, hopper.stress.criteria.lowest_limit), a wedge's Jenike
-    plane-flow line (dashed; no ff where `hopper outlet` finds funnel flow, hopper.stress.jenike_chart.plane_flow_check);
-    the φ_w ≥ φ band shaded."""
+    plane-flow line (dashed; no ff where `hopper outlet` finds funnel flow,
+    hopper.stress.jenike_chart.plane_flow_check); the φ_w ≥ φ band shaded."""
     from hopper.charts.boundary import limit_curve
     from hopper.outlet.arching import flow_factor_grid
     from hopper.stress.criteria import lowest_limit

@@ -97,7 +97,8 @@ def walls(as_json: bool, **options) -> None:
 @opt.output("wall-stress.png")
 @opt.JSON
 def wall_stress(output: str, as_json: bool, **options) -> None:
-    """Chart of wall normal stress against height above the apex (hopper: radial field and slice; bin: Janssen)."""
+    """Chart of wall normal stress against height above the apex (hopper: radial field, slice method and filling load;
+    bin: Janssen)."""
     check_output(output, FIGURE_FORMATS)
     from hopper.charts.output import save_figure
     from hopper.charts.walls import wall_stress_figure

@@ -135,7 +135,8 @@ def dimensionless(
     if outlet is not None:
         outlet = validation.length("outlet", outlet)
     elif particle_diameter is not None and model != "beverloo":
-        raise InvalidInput("the size term (1 − k d/D) needs the outlet as well as the particle diameter: give outlet (m)")
+        raise InvalidInput("the size term (1 − k d/D) needs the outlet as well as the particle diameter: give "
+                           "outlet (m)")
     return _dimensionless(_model(model), geometry, phi, phi_w, half_angle, outlet,
                           _particle_diameter(particle_diameter), size.annulus_k(annulus_k))
 

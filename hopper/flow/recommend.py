@@ -59,6 +59,13 @@ stagnant zone (its Rose–Tanaka factor is 1, the flat-bottom form, once the wal
 hopper.design)."""
 
 
+def check_flow_pattern(flow_pattern: str) -> str:
+    """`flow_pattern` if it is one of FLOW_PATTERNS, else InvalidInput."""
+    if flow_pattern not in FLOW_PATTERNS:
+        raise InvalidInput(f"flow_pattern must be one of {', '.join(FLOW_PATTERNS)}, got {flow_pattern!r}")
+    return flow_pattern
+
+
 def models_for(flow_pattern: str) -> tuple[str, ...]:
     """The discharge models that answer in this flow pattern."""
     return MODELS_BY_PATTERN.get(flow_pattern, MODELS)
@@ -270,8 +277,7 @@ def recommend(results: Sequence, flow_pattern: str, uncertain: bool = False,
               evidence: Sequence[EvidenceRow] | None = None) -> Recommendation:
     """The rule of the module docstring over DischargeResults of one hopper (hopper.flow.discharge); only the
     results of the models the read flow pattern asks (`models_for`) count."""
-    if flow_pattern not in FLOW_PATTERNS:
-        raise InvalidInput(f"flow_pattern must be one of {', '.join(FLOW_PATTERNS)}, got {flow_pattern!r}")
+    check_flow_pattern(flow_pattern)
     evidence = read_evidence() if evidence is None else tuple(evidence)
     scene = scene_of(results, flow_pattern, uncertain)
     read = evidence_pattern(scene, evidence, {r.model for r in results if r.applies})
@@ -332,6 +338,7 @@ def recommended_discharge(flow_pattern: str, uncertain: bool = False, *, checked
     hopper.flow.discharge.discharge_checked unchecked again."""
     from hopper.flow.discharge import discharge, discharge_checked
 
+    check_flow_pattern(flow_pattern)  # before any model runs
     run = discharge_checked if checked else discharge
     every = [run(model, **kwargs) for model in MODELS]
     rec = recommend(every, flow_pattern, uncertain)

@@ -16,6 +16,10 @@ slice at height y above the apex, with sigma_n = F sigma_v and tau_w = mu sigma_
 hopper form with S = 2 [D]; for wedges the slice derivation's "-1" is used, not the EN S = 1 form, which
 docs/reference.md §6.4 marks as unverified.
 
+Wall ratios: the passive F (discharge), the radial field's own F_radial, and EN 1991-4's filling ratio F_f with its
+effective wall friction mu_heff and steep-hopper test (filling_wall_ratio, effective_wall_friction, steep_hopper;
+docs/reference.md §6.4 [C]).
+
 The slice balance is the exact vertical equilibrium of a slice when sigma_v is the cross-section mean of the
 vertical stress; only the closure sigma_n = F sigma_v is an assumption. The passive F relates sigma_n to the vertical
 stress *at the wall*, so using it with the mean sets Walker's distribution factor to 1. The radial stress field
@@ -36,7 +40,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from hopper.errors import InvalidInput
 from hopper.stress.janssen import GRAVITY, exprel
-from hopper.validation import finite, friction_pair, geometry as check_geometry, half_angle as half_angle_check, positive
+from hopper.validation import (finite, friction_pair, geometry as check_geometry, half_angle as half_angle_check,
+                               in_open_range, positive)
 
 SLICE_FACTOR = {"cone": 2, "wedge": 1}
 """Tardos's m (docs/reference.md §5): 2 for the axisymmetric (cone) slice, 1 for the plane (wedge) slice."""
@@ -70,19 +75,30 @@ def filling_wall_ratio(wall_friction: float, half_angle: float) -> float:
     (FILLING_B, docs/reference.md §6.4 [C]); 1 on a frictionless wall (mu_heff = 0). wall_friction: mu_heff, the
     wall friction the filling mobilises (effective_wall_friction); half_angle alpha in degrees. Dimensionless.
 
-    With the slice equation's n = k [F (1 + mu cot alpha) - 1] it gives n = k (1 - b) mu cot alpha, EN's filling
-    exponent (its shallow-hopper form, eq. 6.28 as coded in silo-calcs) for cones and wedges alike [D]."""
+    With the slice equation's n = k [F (1 + mu cot alpha) - 1] it gives n = k (1 - b) mu cot alpha [D]: for a cone
+    the filling exponent silo-calcs codes, S (1 - b) mu cot beta with S = 2; for a wedge the slice form, 1 above what
+    EN's general form n = S (F mu cot beta + F) - 2 gives with S = 1 (docs/reference.md §6.4, unverified)."""
+    if finite("wall_friction", wall_friction) < 0.0:
+        raise InvalidInput(f"wall_friction = {wall_friction:g} must not be negative (it is mu_heff = tau_w/sigma_n)")
     if wall_friction == 0.0:
         return 1.0
-    return 1.0 - FILLING_B / (1.0 + math.tan(math.radians(half_angle)) / wall_friction)
+    return 1.0 - FILLING_B / (1.0 + math.tan(math.radians(half_angle_check(half_angle))) / wall_friction)
 
 
 def steep_hopper(phi_w: float, half_angle: float, lateral_ratio: float) -> bool:
     """EN 1991-4's steep-hopper test tan(alpha) < (1 - K) / (2 mu), mu = tan(phi_w) (docs/reference.md §6.4 [C]):
     a steep hopper's wall friction is fully mobilised; a shallow one's is not (effective_wall_friction). Angles in
     degrees, K the bin's lateral pressure ratio."""
-    mu = math.tan(math.radians(phi_w))
+    mu = math.tan(math.radians(_wall_angle(phi_w)))
+    lateral_ratio, half_angle = in_open_range("lateral_ratio", lateral_ratio, 0.0, 10.0), half_angle_check(half_angle)
     return math.tan(math.radians(half_angle)) * 2.0 * mu < 1.0 - lateral_ratio
+
+
+def _wall_angle(phi_w: float) -> float:
+    """A wall friction angle in [0°, 90°) (deg), or InvalidInput."""
+    if not 0.0 <= finite("phi_w", phi_w) < 90.0:
+        raise InvalidInput(f"phi_w = {phi_w:g}° is outside its range [0°, 90°)")
+    return float(phi_w)
 
 
 def effective_wall_friction(phi_w: float, half_angle: float, lateral_ratio: float) -> float:
@@ -131,8 +147,7 @@ class HopperSlice:
     def __post_init__(self) -> None:
         check_geometry(self.geometry)
         half_angle_check(self.half_angle)
-        if not 0.0 <= finite("phi_w", self.phi_w) < 90.0:
-            raise InvalidInput(f"phi_w = {self.phi_w:g}° is outside its range [0°, 90°)")
+        _wall_angle(self.phi_w)
         positive("wall_ratio", self.wall_ratio)
         positive("density", self.density_kg_m3, " kg/m³")
         positive("transition_height", self.transition_height_m, " m")

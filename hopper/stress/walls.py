@@ -73,8 +73,8 @@ METHODS = {
         "source": "EN 1991-4:2006 §6.3.2 (filling) and eq. 6.26 (shallow mu_heff) as coded in GitHub "
                   "keipalahniuk/silo-calcs and sthanhe/engMan, docs/reference.md §6.4 [C]",
         "caveats": "b = 0.2 is the standard's empirical constant; no bottom-load magnifier (C_b = 1); the bin's K "
-                   "sets the steep-hopper test; for wedges the slice form n = k (1 - b) mu_heff cot(alpha) with k = 1 "
-                   "(EN's shallow-hopper form with S = 1)",
+                   "sets the steep-hopper test; for wedges the slice form n = (1 - b) mu_heff cot(alpha) (k = 1), "
+                   "1 above EN's general form with S = 1, which is unverified (docs/reference.md §6.4)",
     },
     "bin_janssen": {
         "equation": "sigma_v = rho_b g z0 (1 - exp(-z/z0)), z0 = A/(K mu U), p_h = K sigma_v, tau_w = mu p_h; "
@@ -97,8 +97,9 @@ METHODS = {
 }
 
 SWITCH_METHOD = ("switch: passive wall ratio F (docs/reference.md §6.2 [D]) × Janssen σ_v at the transition; hopper "
-                 "wall: radial stress field (docs/reference.md §2.4 [D]) and slice method (docs/reference.md §5 [D]) in discharge, "
-                 "the slice method with EN 1991-4's F_f in filling (docs/reference.md §6.4 [C]); bin: Janssen")
+                 "wall: radial stress field (docs/reference.md §2.4 [D]) and slice method (docs/reference.md §5 [D]) "
+                 "in discharge, the slice method with EN 1991-4's F_f in filling (docs/reference.md §6.4 [C]); bin: "
+                 "Janssen")
 
 
 def radial_wall_stress_pa(wall_normal: float, density_kg_m3: float, half_angle: float,
@@ -329,7 +330,8 @@ def wall_loads_checked(phi: float, phi_w: float, half_angle: float, geometry: st
         bin_width_m=bin_width_m, bin_height_m=bin_height_m, density_kg_m3=density_kg_m3,
         wall_normal_coefficient=wall_normal, wall_shear_coefficient=field.wall_shear,
         janssen=janssen, passive_slice=passive, radial_slice=radial_slice, filling_slice=filled.filling_slice,
-        steep=filled.steep, caveats=discharge_caveats(phi, phi_w, half_angle, geometry, filled.steep),
+        steep=filled.steep,
+        caveats=discharge_caveats(phi, phi_w, half_angle, geometry, filled.steep, field.velocity_zero_angle),
         heights_m=np.concatenate([y_hopper, y_transition + bin_height_m - filled.bin_depths_m]),
         region=("hopper",) * rows + ("bin",) * rows,
         wall_normal_kpa=radial_n, wall_shear_kpa=radial_t, slice_wall_normal_kpa=slice_n, slice_wall_shear_kpa=slice_t,
@@ -384,14 +386,21 @@ def filling_loads_checked(phi: float, phi_w: float, half_angle: float, geometry:
                         np.linspace(bin_height_m, 0.0, rows))
 
 
-def discharge_caveats(phi: float, phi_w: float, half_angle: float, geometry: str, steep: bool) -> tuple[str, ...]:
+def discharge_caveats(phi: float, phi_w: float, half_angle: float, geometry: str, steep: bool,
+                      velocity_zero_angle: float | None = None) -> tuple[str, ...]:
     """What the discharge (passive and radial-field) profiles assume that this hopper may not give: a flowing wall.
-    A shallow hopper by EN 1991-4's test; a wedge beyond, or within the error of, Jenike's plane-flow line (its
-    radial field exists beyond it, docs/reference.md §3.3; hopper.stress.jenike_chart.plane_flow_check)."""
+    A radial field whose velocity vanishes inside the hopper (velocity_zero_angle, deg: the wall material is
+    stagnant, docs/reference.md §2.5, which hopper design calls funnel flow in a cone); a shallow hopper by EN
+    1991-4's test; a wedge beyond, or within the error of, Jenike's plane-flow line (its radial field exists beyond
+    it, docs/reference.md §3.3; hopper.stress.jenike_chart.plane_flow_check)."""
     from hopper.errors import NoRadialField
     from hopper.stress.jenike_chart import plane_flow_check
 
     caveats = []
+    if velocity_zero_angle is not None:
+        caveats.append(f"the radial field's velocity vanishes at θ = {velocity_zero_angle:.2f}° inside the hopper: "
+                       "the material next to the wall is stagnant (funnel flow in hopper design), so the discharge "
+                       "profiles' flowing wall is not there; the filling profile still applies")
     if not steep:
         caveats.append("a shallow hopper by EN 1991-4's test tan(half-angle) ≥ (1 − K)/(2 tan φ_w): the wall "
                        "friction is only partly mobilised and the standard takes the filling load for discharge "

@@ -234,5 +234,5 @@ def test_a_wall_angle_without_a_field_above_the_critical_point_does_not_refuse_t
 def test_a_gravity_outside_its_range_is_refused_not_a_negative_or_nan_outlet(g):
     """B_min = H σ_crit/(ρ_b g): a g of 0, below 0 or NaN gave a ZeroDivisionError, −0.217 m and NaN."""
     ff = FlowFunction(points=((1.0, 0.8), (2.0, 1.2), (5.0, 2.0), (10.0, 3.0)))
-    with pytest.raises(InvalidInput, match="g"):
+    with pytest.raises(InvalidInput, match=r"^g (=|must)"):
         outlet_design(40.0, 20.0, 20.0, "cone", ff, density=1000.0, g=g)

@@ -106,10 +106,10 @@ def test_a_limit_known_only_as_a_bound_is_no_limit():
 
 @pytest.mark.parametrize("phi, phi_w", [(40.0, 35.0), (45.0, 37.0), (50.0, 39.0)])
 def test_a_wall_where_the_velocity_vanishes_at_every_half_angle_gives_mass_flow_at_none(phi, phi_w):
-    """ψ_w = 90° + β_w ≥ 135° (docs/reference.md §2.5): f(θ) vanishes at the wall whatever the half-angle, so the velocity
-    criterion gives mass flow at no half-angle (a limit of 0°) and no half-angle has mass flow by every criterion,
-    though the field exists and Arnold–McLean and the chart give a few degrees. hopper design calls such a cone funnel
-    flow at any half-angle (its stagnant wall), so the lowest limit must not be those few degrees: it is 0°."""
+    """ψ_w = 90° + β_w ≥ 135° (docs/reference.md §2.5): f(θ) vanishes at the wall whatever the half-angle, so the
+    velocity criterion gives mass flow at no half-angle (a limit of 0°) and no half-angle has mass flow by every
+    criterion, though the field exists and Arnold–McLean and the chart give a few degrees. hopper design calls such a
+    cone funnel flow at any half-angle (its stagnant wall), so the lowest limit must not be those few degrees: 0°."""
     sin_phi = math.sin(math.radians(phi))
     beta_w = 0.5 * (math.radians(phi_w) + math.asin(math.sin(math.radians(phi_w)) / sin_phi))
     assert 90.0 + math.degrees(beta_w) >= 135.0

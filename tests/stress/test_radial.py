@@ -260,8 +260,8 @@ def test_numpy_scalars_and_numeric_text_give_the_same_answers_and_errors_as_floa
 
 
 def test_a_wedge_has_no_hoop_stress_and_a_profile_needs_two_rows():
-    """σ_φφ = s(1 + sin φ) is the cone's Haar–von Kármán hoop stress; the wedge's plane-strain field has none, in stress()
-    as in profile(). rows is an integer of at least 2."""
+    """σ_φφ = s(1 + sin φ) is the cone's Haar–von Kármán hoop stress; the wedge's plane-strain field has none, in
+    stress() as in profile(). rows is an integer of at least 2."""
     wedge = solve_radial_field(25.0, 15.0, 20.0, "wedge")
     assert "sigma_pp" not in wedge.stress(0.2) and "sigma_pp" not in wedge.profile(5)
     cone = solve_radial_field(25.0, 15.0, 20.0)

@@ -300,14 +300,16 @@ def test_filling_ratio_closed_form_and_limits():
     assert FILLING_B == 0.2
     assert filling_wall_ratio(0.0, 20.0) == 1.0
     assert filling_wall_ratio(math.tan(math.radians(20.0)), 20.0) == pytest.approx(0.9, rel=1e-14)
-    assert filling_wall_ratio(0.5, 1e-6) == pytest.approx(1.0 - FILLING_B, abs=1e-6)
+    assert filling_wall_ratio(1e3, 0.01) == pytest.approx(1.0 - FILLING_B, abs=1e-6)  # tan α/μ → 0
 
 
 @pytest.mark.parametrize("geometry", ["cone", "wedge"])
 @pytest.mark.parametrize("half_angle, phi_w", [(10.0, 25.0), (20.0, 20.0), (35.0, 10.0)])
 def test_filling_slice_exponent_is_en_1991_4s_filling_exponent(geometry, half_angle, phi_w):
-    """The slice equation's n = k[F_f(1 + μ cot α) − 1] with EN's F_f is EN's own filling exponent n = k(1 − b) μ cot α
-    (the form keipalahniuk/silo-calcs codes, EN eq. 6.28), an independent expression of the same load."""
+    """The slice equation's n = k[F_f(1 + μ cot α) − 1] with EN's F_f reduces to n = k(1 − b) μ cot α: for a cone
+    (k = 2) the filling exponent keipalahniuk/silo-calcs codes, S(1 − b)μ cot β with S = 2, an independent expression
+    of the same load; for a wedge the slice form with k = 1, which EN's general form n = S(Fμ cot β + F) − 2 would
+    put 1 lower (the −S question of docs/reference.md §6.4, unverified)."""
     mu = math.tan(math.radians(phi_w))
     s = HopperSlice(geometry, half_angle, phi_w, filling_wall_ratio(mu, half_angle), 1500.0, 2.0, 1e4)
     k = 2 if geometry == "cone" else 1
@@ -338,8 +340,8 @@ def test_filling_profile_is_en_1991_4s_steep_hopper_filling_pressure():
 
 
 def test_a_shallow_hopper_mobilises_part_of_its_wall_friction_continuously():
-    """EN 1991-4's μ_heff = (1 − K)/(2 tan β) beyond the steep-hopper test tan β < (1 − K)/(2μ), tan φ_w within it: the two
-    meet at the test's boundary (no jump in the filling load), and a shallow hopper's is the smaller friction."""
+    """EN 1991-4's μ_heff = (1 − K)/(2 tan β) beyond the steep-hopper test tan β < (1 − K)/(2μ), tan φ_w within it: the
+    two meet at the test's boundary (no jump in the filling load), and a shallow hopper's is the smaller friction."""
     phi_w, k = 20.0, 0.5
     mu = math.tan(math.radians(phi_w))
     boundary = math.degrees(math.atan((1.0 - k) / (2.0 * mu)))
@@ -350,7 +352,20 @@ def test_a_shallow_hopper_mobilises_part_of_its_wall_friction_continuously():
     assert effective_wall_friction(phi_w, 60.0, 1.2) == 0.0  # a K ≥ 1 mobilises none
     loads = wall_loads(30.0, phi_w, 60.0, "wedge", 0.3, 2.0, 4.0, 1500.0, lateral_ratio=k)
     assert not loads.steep and any("shallow hopper" in c for c in loads.caveats)
-    assert loads.filling_slice.wall_friction == pytest.approx(0.5 / (2.0 * math.tan(math.radians(60.0))))
+    mu_heff = 0.5 / (2.0 * math.tan(math.radians(60.0)))
+    assert loads.filling_slice.wall_friction == pytest.approx(mu_heff)
+    np.testing.assert_allclose(loads.filling_wall_shear_kpa[:11], mu_heff * loads.filling_wall_normal_kpa[:11],
+                               rtol=1e-12)  # τ = μ_heff σ_n on the hopper wall, not tan φ_w
+    np.testing.assert_allclose(loads.filling_wall_shear_kpa[11:], mu * loads.filling_wall_normal_kpa[11:],
+                               rtol=1e-12)  # the bin's Janssen wall mobilises tan φ_w
+
+
+def test_a_stagnant_wall_is_a_caveat_on_the_discharge_profiles():
+    """φ = 35°, φ_w = 30°: ψ_w ≥ 135°, so the radial field's velocity vanishes inside even an 8° cone and hopper design
+    calls it funnel flow; the wall loads still answer (the filling load applies) but say so."""
+    loads = wall_loads(35.0, 30.0, 8.0, "cone", 0.05, 0.3, 0.6, 1520.0)
+    assert any("velocity vanishes" in c and "stagnant" in c for c in loads.caveats)
+    assert wall_loads(30.0, 20.0, 20.0, "cone", 0.3, 2.0, 4.0, 1500.0).caveats == ()
 
 
 def test_a_null_slice_coefficient_says_why():
