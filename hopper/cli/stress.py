@@ -91,7 +91,7 @@ def stress(geometry: str, phi: float, phi_w: float, half_angle: float, rtol: flo
 def critical_angle(geometry: str, phi: float, phi_w: float, as_json: bool) -> None:
     """Mass-flow limit: cone, the largest half-angle with a radial stress field; wedge, Jenike's chart [deg]."""
     from hopper.errors import HopperError, NoMassFlowLimit
-    from hopper.stress.limits import arnold_mclean_limit, critical_half_angle, velocity_limit, wall_velocity_vanishes
+    from hopper.stress.limits import arnold_mclean_limit, critical_half_angle, velocity_limit
 
     data = {"geometry": geometry, "phi": phi, "phi_w": phi_w}
     lines = [f"Mass-flow limit, {geometry}, φ = {phi:g}°, φ_w = {phi_w:g}°"]
@@ -127,9 +127,8 @@ def critical_angle(geometry: str, phi: float, phi_w: float, as_json: bool) -> No
         lines.append("  velocity profile f(θ) first vanishes inside the hopper at: "
                      + (f"{velocity:.2f}° (diagnostic, not Jenike's criterion)" if velocity is not None
                         else "never below the existence limit"))
-    except HopperError as exc:  # 0°, mass flow at no half-angle, where f vanishes at the wall at every one
-        stagnant = wall_velocity_vanishes(phi, phi_w) is not None
-        data.update(velocity_limit=0.0 if stagnant else None, velocity_limit_reason=str(exc))
+    except HopperError as exc:  # NoMassFlowLimit: f vanishes at the wall at every half-angle, mass flow at none, 0°
+        data.update(velocity_limit=0.0 if isinstance(exc, NoMassFlowLimit) else None, velocity_limit_reason=str(exc))
         lines.append(f"  velocity profile: {exc}")
     if geometry == "cone":
         lines.append(_spread_line(phi, phi_w, data))

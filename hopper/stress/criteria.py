@@ -113,21 +113,23 @@ def lowest_limit(phi: float, phi_w: float) -> float:
 def _velocity_criterion(phi: float, phi_w: float, up_to: float | None = None,
                         at_least: float | None = None) -> Criterion:
     """The velocity criterion (hopper.stress.limits.velocity_limit, searched below `up_to`): a limit of 0°, mass flow
-    at no half-angle, where the profile vanishes at the wall at every half-angle (ψ_w ≥ 135°)."""
-    from hopper.stress.limits import velocity_limit, wall_velocity_vanishes
+    at no half-angle, where the profile vanishes at the wall at every half-angle (ψ_w ≥ 135°, NoMassFlowLimit)."""
+    from hopper.errors import NoMassFlowLimit
+    from hopper.stress.limits import velocity_limit
 
-    stagnant = wall_velocity_vanishes(phi, phi_w)
-    if stagnant is not None:
-        return Criterion("velocity", 0.0, stagnant)
-    return _criterion("velocity", lambda: velocity_limit(phi, phi_w, "cone", up_to=up_to), at_least)
+    return _criterion("velocity", lambda: velocity_limit(phi, phi_w, "cone", up_to=up_to), at_least,
+                      none_at=NoMassFlowLimit)
 
 
-def _criterion(name: str, compute, at_least: float | None = None) -> Criterion:
-    """The criterion's limit, or None with the reason; a None answer (no limit below `at_least`) keeps `at_least`."""
+def _criterion(name: str, compute, at_least: float | None = None,
+               none_at: type[HopperError] | None = None) -> Criterion:
+    """The criterion's limit, or None with the reason; a None answer (no limit below `at_least`) keeps `at_least`;
+    the error `none_at`, where the criterion says that no half-angle gives mass flow, is a limit of 0° with its
+    reason."""
     try:
         value = compute()
     except HopperError as exc:
-        return Criterion(name, None, str(exc))
+        return Criterion(name, 0.0 if none_at is not None and isinstance(exc, none_at) else None, str(exc))
     if value is None:
         return Criterion(name, None, {
             "existence": f"the conical radial field exists up to {TOP:g}°",
@@ -150,26 +152,12 @@ def mass_flow_criteria(phi: float, phi_w: float, dem_transition: float | None = 
     return MassFlowCriteria(phi, phi_w, criteria)
 
 
-def _existence_criterion(phi: float, phi_w: float) -> Criterion:
-    """The existence criterion (hopper.stress.limits.existence_limit): a limit of 0°, mass flow at no half-angle, where
-    no half-angle has a radial field (walls too rough); at least TOP where the field exists up to it."""
-    from hopper.errors import NoRadialField
-    from hopper.stress.limits import existence_limit
-
-    try:
-        existence_limit(phi, phi_w, "cone")  # cached: the criterion below reads it again
-    except NoRadialField as exc:
-        return Criterion("existence", 0.0, str(exc))
-    except HopperError:
-        pass  # a solver failure: the criterion gives no limit, with the reason
-    return _criterion("existence", lambda: existence_limit(phi, phi_w, "cone"), TOP)
-
-
 def _searchless_criteria(phi: float, phi_w: float) -> tuple[Criterion, Criterion, Criterion]:
     """The existence, Arnold–McLean and chart criteria of a cone (deg): all but the velocity search and the DEM."""
+    from hopper.errors import NoRadialField
     from hopper.stress.jenike_chart import chart_limit
-    from hopper.stress.limits import arnold_mclean_limit
+    from hopper.stress.limits import arnold_mclean_limit, existence_limit
 
-    return (_existence_criterion(phi, phi_w),
+    return (_criterion("existence", lambda: existence_limit(phi, phi_w, "cone"), TOP, none_at=NoRadialField),
             _criterion("arnold_mclean", lambda: arnold_mclean_limit(phi, phi_w)),
             _criterion("chart", lambda: chart_limit(phi, phi_w, "cone").critical_half_angle))
