@@ -41,7 +41,7 @@ from numpy.typing import ArrayLike, NDArray
 from hopper.errors import InvalidInput
 from hopper.stress.janssen import GRAVITY, exprel
 from hopper.validation import (finite, friction_pair, geometry as check_geometry, half_angle as half_angle_check,
-                               in_open_range, positive)
+                               in_open_range, positive, wall_friction as wall_friction_angle)
 
 SLICE_FACTOR = {"cone": 2, "wedge": 1}
 """Tardos's m (docs/reference.md §5): 2 for the axisymmetric (cone) slice, 1 for the plane (wedge) slice."""
@@ -89,16 +89,9 @@ def steep_hopper(phi_w: float, half_angle: float, lateral_ratio: float) -> bool:
     """EN 1991-4's steep-hopper test tan(alpha) < (1 - K) / (2 mu), mu = tan(phi_w) (docs/reference.md §6.4 [C]):
     a steep hopper's wall friction is fully mobilised; a shallow one's is not (effective_wall_friction). Angles in
     degrees, K the bin's lateral pressure ratio."""
-    mu = math.tan(math.radians(_wall_angle(phi_w)))
+    mu = math.tan(math.radians(wall_friction_angle(phi_w)))
     lateral_ratio, half_angle = in_open_range("lateral_ratio", lateral_ratio, 0.0, 10.0), half_angle_check(half_angle)
     return math.tan(math.radians(half_angle)) * 2.0 * mu < 1.0 - lateral_ratio
-
-
-def _wall_angle(phi_w: float) -> float:
-    """A wall friction angle in [0°, 90°) (deg), or InvalidInput."""
-    if not 0.0 <= finite("phi_w", phi_w) < 90.0:
-        raise InvalidInput(f"phi_w = {phi_w:g}° is outside its range [0°, 90°)")
-    return float(phi_w)
 
 
 def effective_wall_friction(phi_w: float, half_angle: float, lateral_ratio: float) -> float:
@@ -147,7 +140,7 @@ class HopperSlice:
     def __post_init__(self) -> None:
         check_geometry(self.geometry)
         half_angle_check(self.half_angle)
-        _wall_angle(self.phi_w)
+        wall_friction_angle(self.phi_w)
         positive("wall_ratio", self.wall_ratio)
         positive("density", self.density_kg_m3, " kg/m³")
         positive("transition_height", self.transition_height_m, " m")
